@@ -1,0 +1,61 @@
+//! The `frenet` command line. `main.rs` is a thin wrapper so tests can call [`run`] in-process.
+//!
+//! Exit codes: 0 success; 1 the command failed (bad input, I/O); 2 usage error (clap);
+//! 3 a simulation ended with a termination other than `completed` (its results are still written).
+
+use std::ffi::OsString;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+pub mod cmd;
+
+/// Path following of robot manipulators with the non-orthogonal Serret–Frenet parametrization.
+#[derive(Debug, Parser)]
+#[command(name = "frenet", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Inspect and sample paths (`[path]` tables of scenario or path files).
+    #[command(subcommand)]
+    Path(cmd::path::PathCmd),
+    /// Inspect robot models and evaluate kinematics and dynamics.
+    #[command(subcommand)]
+    Model(cmd::model::ModelCmd),
+}
+
+/// Runs the CLI on `args` and returns the process exit code.
+pub fn main_with_args<I, T>(args: I) -> ExitCode
+where
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let mut stdout = std::io::stdout().lock();
+    match run(cli, &mut stdout) {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// Runs a parsed command, writing its normal output to `out`. Returns the exit code.
+pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> anyhow::Result<u8> {
+    match cli.command {
+        Command::Path(c) => cmd::path::run(c, out),
+        Command::Model(c) => cmd::model::run(c, out),
+    }
+}

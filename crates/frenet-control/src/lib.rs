@@ -1,1 +1,29 @@
-//! The paper's cascaded controller.
+//! The paper's cascaded controller, independent of any robot model: it receives the path frame,
+//! the guidance point p and its Jacobian J_v (like a libfranka callback), so it can be tested on
+//! synthetic Jacobians.
+//!
+//! * [`path_coords`]: d = Sᵀ(p − r), L = SᵀJ_v, F = −(ṡ,0,0)ᵀ − ṡ·W·d (eqs. 9–13).
+//! * [`kinematic`]: q̇_ref = L#(ḋ_d − K_k e_d − F) (eq. 14), with optional damping and null-space term.
+//! * [`lambda_tracking`]: u = −K·E, E = K_d ė_q + K_p e_q, K̇ = (‖E‖ − λ)‖E‖ outside the dead zone (eqs. 16–18).
+//! * [`cascade`]: both stages in one allocation-free tick.
+
+pub mod cascade;
+pub mod kinematic;
+pub mod lambda_tracking;
+pub mod path_coords;
+pub mod sym3;
+
+pub use cascade::{Cascade, CascadeInput, CascadeOutput};
+pub use kinematic::{Damping, KinematicController, NullSpace};
+pub use lambda_tracking::LambdaTracking;
+pub use path_coords::PathCoords;
+
+/// Math aliases used by the controller.
+pub mod math {
+    pub type Vec3 = nalgebra::Vector3<f64>;
+    pub type Mat3 = nalgebra::Matrix3<f64>;
+    /// A 3×n matrix (J_v, L), allocated once.
+    pub type Mat3xN = nalgebra::Matrix3xX<f64>;
+    /// An n-vector, allocated once.
+    pub type VecN = nalgebra::DVector<f64>;
+}

@@ -1,0 +1,48 @@
+//! Small closed-form helpers for symmetric 3×3 matrices (L·Lᵀ), allocation-free and branch-light.
+
+use crate::math::Mat3;
+
+/// The smallest eigenvalue of a symmetric 3×3 matrix, by the trigonometric closed form of
+/// Smith (1961), "Eigenvalues of a symmetric 3×3 matrix", Comm. ACM 4(4).
+pub fn min_eigenvalue(a: &Mat3) -> f64 {
+    let p1 = a[(0, 1)].powi(2) + a[(0, 2)].powi(2) + a[(1, 2)].powi(2);
+    let q = (a[(0, 0)] + a[(1, 1)] + a[(2, 2)]) / 3.0;
+    if p1 == 0.0 {
+        return a[(0, 0)].min(a[(1, 1)]).min(a[(2, 2)]);
+    }
+    let p2 = (a[(0, 0)] - q).powi(2) + (a[(1, 1)] - q).powi(2) + (a[(2, 2)] - q).powi(2) + 2.0 * p1;
+    let p = (p2 / 6.0).sqrt();
+    let b = (a - Mat3::identity() * q) / p;
+    let r = (b.determinant() / 2.0).clamp(-1.0, 1.0);
+    let phi = r.acos() / 3.0;
+    // Eigenvalues are q + 2p cos(phi + 2πk/3); the smallest is k = 1.
+    q + 2.0 * p * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn agrees_with_nalgebra_symmetric_eigen() {
+        let mut seed = 0x9e3779b97f4a7c15_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..200 {
+            let m = Mat3::from_fn(|_, _| next());
+            let a = m * m.transpose();
+            let reference = a.symmetric_eigen().eigenvalues.min();
+            let got = min_eigenvalue(&a);
+            assert!(
+                (got - reference).abs() < 1e-12 * (1.0 + a.norm()),
+                "{got} vs {reference}"
+            );
+        }
+        let diag = Mat3::from_diagonal(&nalgebra::Vector3::new(3.0, 0.5, 2.0));
+        assert_eq!(min_eigenvalue(&diag), 0.5);
+    }
+}

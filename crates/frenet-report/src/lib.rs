@@ -1,1 +1,19 @@
-//! Reports and plots.
+//! Figures for runs and comparisons: stacked time-series panels (the analogues of the paper's
+//! Figs. 7–11) and the path in 3D (Fig. 6), each written as PNG and SVG.
+//!
+//! The crate knows nothing about robots or scenarios: callers hand it named series.
+
+pub mod figure;
+pub mod font;
+pub mod path3d;
+
+pub use figure::{Band, Figure, LineStyle, Panel, Series};
+pub use path3d::{Path3d, Path3dSeries};
+
+/// A figure could not be written.
+#[derive(Debug, thiserror::Error)]
+#[error("failed to write plot {file}: {message}")]
+pub struct PlotError {
+    pub file: String,
+    pub message: String,
+}

@@ -1,0 +1,249 @@
+//! Stacked panels of time series sharing the time axis.
+
+use std::path::Path;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use crate::PlotError;
+use crate::font::{FAMILY, ensure_registered};
+
+/// How a series is drawn. The paper: experiment solid, simulation dashed, desired dotted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LineStyle {
+    Solid,
+    Dashed,
+    Dotted,
+}
+
+/// One named curve y(x).
+#[derive(Clone, Debug)]
+pub struct Series {
+    pub label: String,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub style: LineStyle,
+    /// Index into the palette.
+    pub color: usize,
+}
+
+/// A horizontal band ±value drawn as two thin lines (e.g. the bound 2λ/K_d).
+#[derive(Clone, Debug)]
+pub struct Band {
+    pub label: String,
+    pub lower: f64,
+    pub upper: f64,
+}
+
+/// One panel of a figure.
+#[derive(Clone, Debug)]
+pub struct Panel {
+    pub title: String,
+    pub y_label: String,
+    pub series: Vec<Series>,
+    pub band: Option<Band>,
+    /// Fixed y range; automatic when None.
+    pub y_range: Option<(f64, f64)>,
+}
+
+/// A figure of stacked panels with a shared x axis.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    pub title: String,
+    pub x_label: String,
+    pub panels: Vec<Panel>,
+    /// Restrict x to this range (for zooms); full range when None.
+    pub x_range: Option<(f64, f64)>,
+}
+
+/// The palette (colour-blind friendly, Okabe–Ito).
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(240, 228, 66),
+];
+
+impl Figure {
+    /// Writes `<stem>.png` and `<stem>.svg` into `dir`.
+    pub fn write(&self, dir: &Path, stem: &str) -> Result<(), PlotError> {
+        ensure_registered();
+        let height = 60 + 260 * self.panels.len() as u32;
+        let png = dir.join(format!("{stem}.png"));
+        let svg = dir.join(format!("{stem}.svg"));
+        let err = |file: &Path, e: String| PlotError {
+            file: file.display().to_string(),
+            message: e,
+        };
+        {
+            let root = BitMapBackend::new(&png, (1000, height)).into_drawing_area();
+            self.draw(&root).map_err(|e| err(&png, e))?;
+            root.present().map_err(|e| err(&png, e.to_string()))?;
+        }
+        {
+            let root = SVGBackend::new(&svg, (1000, height)).into_drawing_area();
+            self.draw(&root).map_err(|e| err(&svg, e))?;
+            root.present().map_err(|e| err(&svg, e.to_string()))?;
+        }
+        Ok(())
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let root = root
+            .titled(&self.title, (FAMILY, 22))
+            .map_err(|e| e.to_string())?;
+        let areas = root.split_evenly((self.panels.len().max(1), 1));
+        for (panel, area) in self.panels.iter().zip(areas.iter()) {
+            self.draw_panel(panel, area).map_err(|e| e.to_string())?;
+        }
+        Ok(())
+    }
+
+    fn x_bounds(&self) -> (f64, f64) {
+        if let Some(r) = self.x_range {
+            return r;
+        }
+        let mut lo = f64::INFINITY;
+        let mut hi = f64::NEG_INFINITY;
+        for s in self.panels.iter().flat_map(|p| &p.series) {
+            for &x in &s.x {
+                lo = lo.min(x);
+                hi = hi.max(x);
+            }
+        }
+        finite_range(lo, hi)
+    }
+
+    fn draw_panel<DB: DrawingBackend>(
+        &self,
+        panel: &Panel,
+        area: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        let (x0, x1) = self.x_bounds();
+        let (y0, y1) = panel.y_range.unwrap_or_else(|| {
+            let mut lo = f64::INFINITY;
+            let mut hi = f64::NEG_INFINITY;
+            for s in &panel.series {
+                for (&x, &y) in s.x.iter().zip(&s.y) {
+                    if x >= x0 && x <= x1 && y.is_finite() {
+                        lo = lo.min(y);
+                        hi = hi.max(y);
+                    }
+                }
+            }
+            if let Some(b) = &panel.band {
+                lo = lo.min(b.lower);
+                hi = hi.max(b.upper);
+            }
+            let (lo, hi) = finite_range(lo, hi);
+            let pad = 0.05 * (hi - lo);
+            (lo - pad, hi + pad)
+        });
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, (FAMILY, 16))
+            .margin(8)
+            .x_label_area_size(36)
+            .y_label_area_size(80)
+            .build_cartesian_2d(x0..x1, y0..y1)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&panel.y_label)
+            .label_style((FAMILY, 13))
+            .axis_desc_style((FAMILY, 14))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        for s in &panel.series {
+            let color = PALETTE[s.color % PALETTE.len()];
+            let points: Vec<(f64, f64)> =
+                s.x.iter()
+                    .zip(&s.y)
+                    .filter(|(x, y)| **x >= x0 && **x <= x1 && y.is_finite())
+                    .map(|(&x, &y)| (x, y))
+                    .collect();
+            let points = decimate(points, 4000);
+            let style = ShapeStyle::from(&color).stroke_width(2);
+            let anno = match s.style {
+                LineStyle::Solid => chart.draw_series(LineSeries::new(points, style))?,
+                LineStyle::Dashed => {
+                    chart.draw_series(DashedLineSeries::new(points, 8, 5, style))?
+                }
+                LineStyle::Dotted => {
+                    chart.draw_series(DashedLineSeries::new(points, 2, 4, style))?
+                }
+            };
+            anno.label(&s.label).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+            });
+        }
+        if let Some(b) = &panel.band {
+            let grey = RGBColor(120, 120, 120);
+            for (i, v) in [b.lower, b.upper].into_iter().enumerate() {
+                let anno = chart.draw_series(DashedLineSeries::new(
+                    vec![(x0, v), (x1, v)],
+                    6,
+                    4,
+                    grey.stroke_width(1),
+                ))?;
+                if i == 0 {
+                    anno.label(&b.label).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(1))
+                    });
+                }
+            }
+        }
+        chart
+            .configure_series_labels()
+            .label_font((FAMILY, 13))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()?;
+        Ok(())
+    }
+}
+
+/// A non-empty finite range.
+pub(crate) fn finite_range(lo: f64, hi: f64) -> (f64, f64) {
+    if !lo.is_finite() || !hi.is_finite() {
+        return (0.0, 1.0);
+    }
+    if hi - lo <= f64::EPSILON * lo.abs().max(1e-300) {
+        let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        return (lo - d, hi + d);
+    }
+    (lo, hi)
+}
+
+/// Keeps at most about `max` points, keeping the extremes of each bucket so spikes survive.
+fn decimate(points: Vec<(f64, f64)>, max: usize) -> Vec<(f64, f64)> {
+    if points.len() <= max {
+        return points;
+    }
+    let bucket = points.len().div_ceil(max / 2);
+    let mut out = Vec::with_capacity(max + 2);
+    for chunk in points.chunks(bucket) {
+        let (mut lo, mut hi) = (chunk[0], chunk[0]);
+        for &p in chunk {
+            if p.1 < lo.1 {
+                lo = p;
+            }
+            if p.1 > hi.1 {
+                hi = p;
+            }
+        }
+        if lo.0 <= hi.0 {
+            out.push(lo);
+            out.push(hi);
+        } else {
+            out.push(hi);
+            out.push(lo);
+        }
+    }
+    out
+}

@@ -1,0 +1,104 @@
+//! The workspace of the algorithms, allocated once from a [`Model`].
+
+use nalgebra::{DMatrix, DVector, Matrix6, Matrix6xX, Vector6};
+
+use crate::math::{Mat3, Vec3};
+use crate::model::Model;
+use crate::spatial::{ArticulatedInertia, Force, Inertia, Motion};
+
+/// Every buffer and result of the algorithms for one [`Model`]. Create it with
+/// [`Model::new_data`]; the algorithms then allocate nothing. A `Data` belongs to the model it
+/// was made from (sizes are checked with `debug_assert!` only).
+#[derive(Clone, Debug)]
+pub struct Data {
+    /// Joint-space inertia matrix M(q) of eq. (8) [kg·m², kg·m, kg], both triangles filled,
+    /// armature included. Filled by [`crate::crba`] (and [`crate::forward_dynamics_crba`]).
+    pub m: DMatrix<f64>,
+    /// Coriolis matrix C(q, q̇) of eq. (8) [kg·m²/s …] with Ṁ − 2C skew-symmetric. Filled by
+    /// [`crate::coriolis_matrix`].
+    pub c: DMatrix<f64>,
+    /// Joint forces τ = M q̈ + C q̇ + g [N·m or N]. Filled by [`crate::rnea`].
+    pub tau: DVector<f64>,
+    /// Nonlinear effects C(q, q̇) q̇ + g(q) [N·m or N]. Filled by [`crate::nonlinear_effects`].
+    pub nle: DVector<f64>,
+    /// Generalized gravity g(q) = D(q) of eq. (8) [N·m or N]. Filled by [`crate::gravity`].
+    pub g: DVector<f64>,
+    /// Joint accelerations [rad/s² or m/s²]. Filled by [`crate::aba`] and
+    /// [`crate::forward_dynamics_crba`].
+    pub q_ddot: DVector<f64>,
+    /// Frame Jacobian (6×n) at the frame origin in base-frame axes ("LOCAL_WORLD_ALIGNED"):
+    /// rows 0..3 the linear part J_v of eq. (7) [m/rad or 1], rows 3..6 the angular part
+    /// [1 or 0]. Filled by [`crate::frame_jacobian`] and [`crate::position_and_jacobian`].
+    pub jac: Matrix6xX<f64>,
+    /// Rotation of `base_from_body` for every body. Filled by [`crate::forward_kinematics`] (and
+    /// by every algorithm that takes q, see their docs).
+    pub body_rot: Vec<Mat3>,
+    /// Origin of every body in base coordinates [m]. Filled with `body_rot`.
+    pub body_pos: Vec<Vec3>,
+
+    // Scratch, grouped by algorithm.
+    /// `parent_from_body` at the current q (rotation, translation).
+    pub(crate) local_rot: Vec<Mat3>,
+    pub(crate) local_pos: Vec<Vec3>,
+    /// RNEA / ABA: body velocities, accelerations, forces (body coordinates).
+    pub(crate) v: Vec<Motion>,
+    pub(crate) a: Vec<Motion>,
+    pub(crate) f: Vec<Force>,
+    /// CRBA: composite inertias.
+    pub(crate) ic: Vec<Inertia>,
+    /// ABA: articulated inertias, bias forces, velocity-product accelerations, U, D, u.
+    pub(crate) ia: Vec<ArticulatedInertia>,
+    pub(crate) pa: Vec<Force>,
+    pub(crate) cb: Vec<Motion>,
+    pub(crate) uu: Vec<Force>,
+    pub(crate) dd: Vec<f64>,
+    pub(crate) u: Vec<f64>,
+    /// CRBA + Cholesky forward dynamics: the factor of M.
+    pub(crate) chol: DMatrix<f64>,
+    /// Coriolis: world-frame motion subspaces, their derivatives, composite inertias and
+    /// composite body Coriolis matrices.
+    pub(crate) s_w: Vec<Vector6<f64>>,
+    pub(crate) sd_w: Vec<Vector6<f64>>,
+    pub(crate) ic6: Vec<Matrix6<f64>>,
+    pub(crate) bc6: Vec<Matrix6<f64>>,
+}
+
+impl Data {
+    /// Allocates every buffer for `model`.
+    pub fn new(model: &Model) -> Data {
+        let n = model.nq();
+        Data {
+            m: DMatrix::zeros(n, n),
+            c: DMatrix::zeros(n, n),
+            tau: DVector::zeros(n),
+            nle: DVector::zeros(n),
+            g: DVector::zeros(n),
+            q_ddot: DVector::zeros(n),
+            jac: Matrix6xX::zeros(n),
+            body_rot: vec![Mat3::identity(); n],
+            body_pos: vec![Vec3::zeros(); n],
+            local_rot: vec![Mat3::identity(); n],
+            local_pos: vec![Vec3::zeros(); n],
+            v: vec![Motion::default(); n],
+            a: vec![Motion::default(); n],
+            f: vec![Force::default(); n],
+            ic: vec![Inertia::default(); n],
+            ia: vec![ArticulatedInertia::default(); n],
+            pa: vec![Force::default(); n],
+            cb: vec![Motion::default(); n],
+            uu: vec![Force::default(); n],
+            dd: vec![0.0; n],
+            u: vec![0.0; n],
+            chol: DMatrix::zeros(n, n),
+            s_w: vec![Vector6::zeros(); n],
+            sd_w: vec![Vector6::zeros(); n],
+            ic6: vec![Matrix6::zeros(); n],
+            bc6: vec![Matrix6::zeros(); n],
+        }
+    }
+
+    /// The number of joints this workspace was made for.
+    pub fn nq(&self) -> usize {
+        self.tau.len()
+    }
+}

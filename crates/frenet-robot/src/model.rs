@@ -1,0 +1,263 @@
+//! The immutable robot model: joints in topological order, their placements and axes, link
+//! inertias, armature, gravity and named frames.
+
+use crate::data::Data;
+use crate::error::RobotError;
+use crate::math::{Mat3, Vec3};
+use crate::spatial::Inertia;
+
+/// The kind of a movable joint.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// Rotation about the axis, with position limits [rad].
+    Revolute,
+    /// Rotation about the axis without position limits, kept as a plain angle [rad]
+    /// (one coordinate, never wrapped: nq = nv).
+    Continuous,
+    /// Translation along the axis [m].
+    Prismatic,
+}
+
+impl JointKind {
+    /// The URDF name of the kind.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            JointKind::Revolute => "revolute",
+            JointKind::Continuous => "continuous",
+            JointKind::Prismatic => "prismatic",
+        }
+    }
+    /// Whether the joint rotates (revolute or continuous).
+    pub fn is_rotational(&self) -> bool {
+        !matches!(self, JointKind::Prismatic)
+    }
+}
+
+/// The actuator size class of a joint (the Kinova Gen3 has large actuators on joints 1–4 and
+/// small ones on joints 5–7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ActuatorGroup {
+    Large,
+    Small,
+}
+
+impl ActuatorGroup {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            ActuatorGroup::Large => "large",
+            ActuatorGroup::Small => "small",
+        }
+    }
+}
+
+/// What a user may want to know about a movable joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JointInfo {
+    /// The URDF joint name.
+    pub name: String,
+    pub kind: JointKind,
+    /// The unit joint axis in the URDF child-link frame.
+    pub axis: Vec3,
+    /// Lower position limit [rad or m]; `None` if unlimited (continuous) or not given.
+    pub lower: Option<f64>,
+    /// Upper position limit [rad or m]; `None` if unlimited (continuous) or not given.
+    pub upper: Option<f64>,
+    /// Velocity limit [rad/s or m/s] (URDF `limit velocity`), if given.
+    pub velocity_limit: Option<f64>,
+    /// Continuous effort rating [N·m or N] (URDF `limit effort`), if given.
+    pub effort_limit: Option<f64>,
+    /// Hard (peak) effort limit [N·m or N]: 105 / 52 N·m for the built-in Gen3, `None` for a
+    /// URDF (which has no such field).
+    pub effort_limit_hard: Option<f64>,
+    /// The actuator size class, known for the built-in robots only.
+    pub actuator: Option<ActuatorGroup>,
+    /// The URDF name of the link this joint moves.
+    pub child_link: String,
+}
+
+/// A body of the kinematic tree: the rigid set of links moved by one joint (fixed joints
+/// merged), in the body frame = the joint frame rotated so that the joint axis is its local z.
+#[derive(Clone, Debug)]
+pub(crate) struct Body {
+    /// The parent body, `None` for the base. Topological order: `parent < index`.
+    pub parent: Option<usize>,
+    /// Rotation of `parent_from_joint` at q = 0 (joint axis = local z).
+    pub rot: Mat3,
+    /// Translation of `parent_from_joint` [m].
+    pub trans: Vec3,
+    /// Whether the joint translates along z (else it rotates about z).
+    pub prismatic: bool,
+    /// The lumped inertia of the body about its origin, in body coordinates.
+    pub inertia: Inertia,
+}
+
+/// Index of a named frame in [`Model::frames`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct FrameId(pub usize);
+
+/// A named frame rigidly attached to a body (or to the base): every URDF link, and every joint
+/// (a joint frame coincides with its child link frame).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    pub name: String,
+    /// The body carrying the frame; `None` for the fixed base.
+    pub body: Option<usize>,
+    /// Rotation of `body_from_frame`.
+    pub rot: Mat3,
+    /// Translation of `body_from_frame` [m].
+    pub trans: Vec3,
+}
+
+/// An immutable robot model: a serial chain of movable joints from a fixed base to a tip frame.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub(crate) name: String,
+    pub(crate) joints: Vec<JointInfo>,
+    pub(crate) bodies: Vec<Body>,
+    /// The lumped inertia of the links fixed to the base (does not enter the dynamics).
+    pub(crate) base_inertia: Inertia,
+    pub(crate) frames: Vec<Frame>,
+    pub(crate) armature: Vec<f64>,
+    pub(crate) gravity: Vec3,
+    pub(crate) tip: FrameId,
+    pub(crate) base_link: String,
+}
+
+/// Standard gravity of the built-in models and the URDF default [m/s²], along −z of the base.
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+impl Model {
+    /// The robot name (URDF `robot name`, or the built-in name).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Number of joint coordinates (= number of joint velocities nv: continuous joints are
+    /// plain angles).
+    pub fn nq(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// Number of joint velocities, equal to [`Model::nq`].
+    pub fn nv(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The movable joints, from the base to the tip.
+    pub fn joints(&self) -> &[JointInfo] {
+        &self.joints
+    }
+
+    /// The parent of each body (`None` = base); bodies are in topological order.
+    pub fn parents(&self) -> impl Iterator<Item = Option<usize>> + '_ {
+        self.bodies.iter().map(|b| b.parent)
+    }
+
+    /// Per-joint armature (rotor inertia reflected to the joint) [kg·m² or kg], 0 by default.
+    /// It adds to the diagonal of M(q) and to the kinetic energy `½ aᵢ q̇ᵢ²`.
+    pub fn armature(&self) -> &[f64] {
+        &self.armature
+    }
+
+    /// Sets the armature; `a` must have length nq and finite entries ≥ 0.
+    pub fn set_armature(&mut self, a: &[f64]) -> Result<(), RobotError> {
+        if a.len() != self.nq() {
+            return Err(RobotError::Parameter {
+                what: "armature".into(),
+                message: format!("expected {} values, got {}", self.nq(), a.len()),
+            });
+        }
+        if let Some((i, x)) = a
+            .iter()
+            .enumerate()
+            .find(|(_, x)| !(x.is_finite() && **x >= 0.0))
+        {
+            return Err(RobotError::Parameter {
+                what: format!("armature[{i}] (joint '{}')", self.joints[i].name),
+                message: format!("expected a finite value >= 0, got {x}"),
+            });
+        }
+        self.armature.copy_from_slice(a);
+        Ok(())
+    }
+
+    /// The gravity acceleration in base coordinates [m/s²]; (0, 0, −9.81) by default.
+    pub fn gravity(&self) -> Vec3 {
+        self.gravity
+    }
+
+    /// Sets the gravity acceleration in base coordinates [m/s²].
+    pub fn set_gravity(&mut self, g: Vec3) {
+        self.gravity = g;
+    }
+
+    /// The named frames (every link and joint of the URDF).
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// The names of the frames, in [`FrameId`] order.
+    pub fn frame_names(&self) -> impl Iterator<Item = &str> + '_ {
+        self.frames.iter().map(|f| f.name.as_str())
+    }
+
+    /// The frame with this name.
+    pub fn frame_id(&self, name: &str) -> Option<FrameId> {
+        self.frames.iter().position(|f| f.name == name).map(FrameId)
+    }
+
+    /// The frame of an id from this model.
+    pub fn frame(&self, id: FrameId) -> &Frame {
+        &self.frames[id.0]
+    }
+
+    /// The tip frame chosen at load time (the built-in Gen3: `end_effector_link`).
+    pub fn tip(&self) -> FrameId {
+        self.tip
+    }
+
+    /// The name of the base link (the root of the URDF tree).
+    pub fn base_link(&self) -> &str {
+        &self.base_link
+    }
+
+    /// The total mass [kg], base links included.
+    pub fn total_mass(&self) -> f64 {
+        self.base_inertia.m + self.bodies.iter().map(|b| b.inertia.m).sum::<f64>()
+    }
+
+    /// The mass [kg] of each moving body (the links a joint moves, fixed children lumped).
+    pub fn body_masses(&self) -> impl Iterator<Item = f64> + '_ {
+        self.bodies.iter().map(|b| b.inertia.m)
+    }
+
+    /// The mass [kg] of the links fixed to the base.
+    pub fn base_mass(&self) -> f64 {
+        self.base_inertia.m
+    }
+
+    /// Multiplies every link mass and rotational inertia by `factor` (> 0, finite), keeping the
+    /// centres of mass: builds a plant that differs from the nominal model. Armature is kept.
+    pub fn scale_inertias(&mut self, factor: f64) -> Result<(), RobotError> {
+        if !(factor.is_finite() && factor > 0.0) {
+            return Err(RobotError::Parameter {
+                what: "inertia scale factor".into(),
+                message: format!("expected a finite value > 0, got {factor}"),
+            });
+        }
+        for b in &mut self.bodies {
+            b.inertia.m *= factor;
+            b.inertia.h *= factor;
+            b.inertia.i *= factor;
+        }
+        self.base_inertia.m *= factor;
+        self.base_inertia.h *= factor;
+        self.base_inertia.i *= factor;
+        Ok(())
+    }
+
+    /// Allocates a workspace for this model.
+    pub fn new_data(&self) -> Data {
+        Data::new(self)
+    }
+}

@@ -1,0 +1,159 @@
+//! The recursive Newton–Euler algorithm (inverse dynamics) in body coordinates, with gravity
+//! entering as the base acceleration: τ = M(q) q̈ + C(q, q̇) q̇ + D(q), eq. (8).
+
+use nalgebra::DVector;
+
+use crate::data::Data;
+use crate::kinematics::joint_placement;
+use crate::math::Vec3;
+use crate::model::Model;
+use crate::spatial::{Force, Motion};
+
+/// `v ×ₘ (S q̇)` for S = (e_z, 0) (revolute) or (0, e_z) (prismatic).
+#[inline(always)]
+pub(crate) fn cross_joint_motion(v: &Motion, prismatic: bool, qd: f64) -> Motion {
+    // w × e_z = (w_y, −w_x, 0)
+    let zx = |w: &Vec3| Vec3::new(w.y * qd, -w.x * qd, 0.0);
+    if prismatic {
+        Motion {
+            w: Vec3::zeros(),
+            v: zx(&v.w),
+        }
+    } else {
+        Motion {
+            w: zx(&v.w),
+            v: zx(&v.v),
+        }
+    }
+}
+
+/// The component of a force along the joint motion subspace: Sᵀ f.
+#[inline(always)]
+pub(crate) fn joint_force(f: &Force, prismatic: bool) -> f64 {
+    if prismatic { f.f.z } else { f.n.z }
+}
+
+/// Which terms enter one RNEA pass.
+#[derive(Clone, Copy)]
+enum Terms<'a> {
+    /// velocities, accelerations, gravity
+    Full(&'a [f64], &'a [f64]),
+    /// velocities and gravity (a = 0)
+    Nle(&'a [f64]),
+    /// gravity only (v = a = 0)
+    Gravity,
+}
+
+#[inline(always)]
+fn pass(model: &Model, data: &mut Data, q: &[f64], terms: Terms<'_>) {
+    debug_assert_eq!(q.len(), model.nq());
+    let a0 = Motion {
+        w: Vec3::zeros(),
+        v: -model.gravity,
+    };
+    let v0 = Motion::default();
+    for (i, body) in model.bodies.iter().enumerate() {
+        let (r, p) = joint_placement(body, q[i]);
+        data.local_rot[i] = r;
+        data.local_pos[i] = p;
+        let (vp, ap) = match body.parent {
+            None => (v0, a0),
+            Some(j) => (data.v[j], data.a[j]),
+        };
+        let mut ai = ap.in_child(&r, &p);
+        let inertia = &body.inertia;
+        match terms {
+            Terms::Gravity => {
+                data.f[i] = inertia.mul_motion(&ai);
+            }
+            Terms::Nle(v) | Terms::Full(v, _) => {
+                let mut vi = vp.in_child(&r, &p);
+                let (qd, qdd) = match terms {
+                    Terms::Full(_, a) => (v[i], a[i]),
+                    _ => (v[i], 0.0),
+                };
+                if body.prismatic {
+                    vi.v.z += qd;
+                    ai.v.z += qdd;
+                } else {
+                    vi.w.z += qd;
+                    ai.w.z += qdd;
+                }
+                let c = cross_joint_motion(&vi, body.prismatic, qd);
+                ai.w += c.w;
+                ai.v += c.v;
+                let h = inertia.mul_motion(&vi);
+                data.f[i] = inertia.mul_motion(&ai) + vi.cross_force(&h);
+                data.v[i] = vi;
+            }
+        }
+        data.a[i] = ai;
+    }
+}
+
+#[inline(always)]
+fn backward(model: &Model, data: &mut Data, qdd: Option<&[f64]>, out: Out) {
+    for i in (0..model.bodies.len()).rev() {
+        let body = &model.bodies[i];
+        let fi = data.f[i];
+        let mut t = joint_force(&fi, body.prismatic);
+        if let Some(a) = qdd {
+            t += model.armature[i] * a[i];
+        }
+        match out {
+            Out::Tau => data.tau[i] = t,
+            Out::Nle => data.nle[i] = t,
+            Out::G => data.g[i] = t,
+        }
+        if let Some(j) = body.parent {
+            let fp = fi.in_parent(&data.local_rot[i], &data.local_pos[i]);
+            data.f[j] += fp;
+        }
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Out {
+    Tau,
+    Nle,
+    G,
+}
+
+/// Inverse dynamics: τ = M(q) q̈ + C(q, q̇) q̇ + g(q), eq. (8) (armature included), for joint
+/// positions `q` [rad or m], velocities `v` and accelerations `a`. Result in `data.tau`
+/// [N·m or N], also returned.
+pub fn rnea<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+) -> &'d DVector<f64> {
+    debug_assert_eq!(v.len(), model.nq());
+    debug_assert_eq!(a.len(), model.nq());
+    pass(model, data, q, Terms::Full(v, a));
+    backward(model, data, Some(a), Out::Tau);
+    &data.tau
+}
+
+/// Nonlinear effects C(q, q̇) q̇ + g(q) (RNEA with q̈ = 0). Result in `data.nle` [N·m or N]
+/// (`data.tau` is left untouched), also returned.
+pub fn nonlinear_effects<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+) -> &'d DVector<f64> {
+    debug_assert_eq!(v.len(), model.nq());
+    pass(model, data, q, Terms::Nle(v));
+    backward(model, data, None, Out::Nle);
+    &data.nle
+}
+
+/// Generalized gravity g(q) = D(q) of eq. (8) (RNEA with q̇ = q̈ = 0). Result in `data.g`
+/// [N·m or N], also returned.
+pub fn gravity<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DVector<f64> {
+    pass(model, data, q, Terms::Gravity);
+    backward(model, data, None, Out::G);
+    &data.g
+}

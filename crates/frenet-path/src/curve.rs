@@ -48,4 +48,10 @@ pub trait Curve: Send + Sync + std::fmt::Debug {
     fn eval(&self, s: f64) -> CurvePoint;
     /// The arc-length domain.
     fn domain(&self) -> Domain;
+    /// The curve parameter t at arc length s, for curves defined in another parameter
+    /// (formula and spline curves); `None` when the curve is natively arc-length parametrized.
+    /// Used to report where a check fails. Need not be allocation-free.
+    fn param_at(&self, _s: f64) -> Option<f64> {
+        None
+    }
 }

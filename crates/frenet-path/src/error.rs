@@ -1,0 +1,108 @@
+//! The error type of path loading, building and validation.
+
+use std::path::PathBuf;
+
+/// Why a path could not be loaded, built or validated. Every message names the field (as a
+/// TOML path such as `path.b` or `path.waypoints[3]`) and, for geometric checks, the arc length
+/// s (and the curve parameter t where there is one) where the check fails.
+#[derive(Debug, thiserror::Error)]
+pub enum PathError {
+    /// The file could not be read.
+    #[error("{file}: cannot read: {source}")]
+    Io {
+        /// The file.
+        file: PathBuf,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The file is not valid TOML, has no `[path]` table, or a field has a wrong type or value.
+    #[error("{file}: {field}: {message}")]
+    Parse {
+        /// The file.
+        file: PathBuf,
+        /// The field path, e.g. `path.b`.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A field has a value the curve cannot be built from.
+    #[error("{field}: {message}")]
+    Invalid {
+        /// The field path, e.g. `path.t1`.
+        field: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A formula could not be parsed.
+    #[error("{field}: {message} at column {column}")]
+    Expr {
+        /// The field path, e.g. `path.x`.
+        field: String,
+        /// What is wrong.
+        message: String,
+        /// 1-based column (in characters) of the offending token.
+        column: usize,
+    },
+    /// A formula evaluates to NaN or ±∞ (or the curve's speed |dr/dt| is zero).
+    #[error("{field}: {what} at t = {t}")]
+    NonFinite {
+        /// The field path, e.g. `path.y`.
+        field: String,
+        /// What is not finite.
+        what: String,
+        /// Curve parameter where it happens.
+        t: f64,
+    },
+    /// The curvature falls below the threshold `kappa_min` (a straight piece).
+    #[error(
+        "{field}: curvature κ = {kappa:e} 1/m is below kappa_min = {kappa_min:e} 1/m at s = {s} m{} \
+         (the Serret–Frenet frame needs κ > 0 everywhere)",
+        fmt_t(*t)
+    )]
+    LowCurvature {
+        /// The field that defines the geometry, e.g. `path.waypoints`.
+        field: String,
+        /// The curvature found [1/m].
+        kappa: f64,
+        /// The threshold [1/m].
+        kappa_min: f64,
+        /// Arc length where it happens [m].
+        s: f64,
+        /// Curve parameter where it happens (formula and spline curves).
+        t: Option<f64>,
+    },
+    /// The normal flips between two samples: κ passes through zero (an inflection point).
+    #[error(
+        "{field}: inflection point near s = {s} m{}: the normal N flips and κ drops to {kappa:e} 1/m \
+         (the Serret–Frenet frame is undefined there)",
+        fmt_t(*t)
+    )]
+    Inflection {
+        /// The field that defines the geometry.
+        field: String,
+        /// Arc length of the smallest curvature found in the bracket [m].
+        s: f64,
+        /// Curve parameter there.
+        t: Option<f64>,
+        /// The smallest curvature found in the bracket [1/m].
+        kappa: f64,
+    },
+}
+
+fn fmt_t(t: Option<f64>) -> String {
+    match t {
+        Some(t) => format!(" (t = {t})"),
+        None => String::new(),
+    }
+}
+
+impl PathError {
+    /// Shorthand for [`PathError::Invalid`].
+    pub fn invalid(field: impl Into<String>, message: impl Into<String>) -> PathError {
+        PathError::Invalid {
+            field: field.into(),
+            message: message.into(),
+        }
+    }
+}

@@ -1,0 +1,78 @@
+//! The circular helix of eq. (19).
+
+use crate::curve::{Curve, CurvePoint, Domain};
+use crate::math::Vec3;
+
+/// Which way a helix winds around its axis (+z).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Handedness {
+    /// Counter-clockwise seen from +z while rising: torsion τ = +b/c² (eq. 19 as printed).
+    #[default]
+    Right,
+    /// Clockwise seen from +z while rising: torsion τ = −b/c².
+    Left,
+}
+
+/// r(s) = (a cos(s/c), ±a sin(s/c), b s/c), c = √(a² + b²), eq. (19); the sign is + for a
+/// right-handed helix. κ = a/c², τ = ±b/c². Endless: the domain is [s_start, ∞).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Helix {
+    a: f64,
+    b: f64,
+    c: f64,
+    sign: f64,
+    s_start: f64,
+}
+
+impl Helix {
+    /// A helix of radius `a` [m] and pitch parameter `b` [m] (rise per radian), both > 0.
+    /// Callers validate the values ([`crate::PathSpec::build`] does).
+    pub fn new(a: f64, b: f64, handedness: Handedness, s_start: f64) -> Helix {
+        let sign = match handedness {
+            Handedness::Right => 1.0,
+            Handedness::Left => -1.0,
+        };
+        Helix {
+            a,
+            b,
+            c: a.hypot(b),
+            sign,
+            s_start,
+        }
+    }
+
+    /// c = √(a² + b²) [m], eq. (19): arc length per radian.
+    pub fn c(&self) -> f64 {
+        self.c
+    }
+
+    /// Arc length of one turn, 2πc [m].
+    pub fn turn_length(&self) -> f64 {
+        std::f64::consts::TAU * self.c
+    }
+}
+
+impl Curve for Helix {
+    /// eq. (19) and its s-derivatives.
+    fn eval(&self, s: f64) -> CurvePoint {
+        let (a, b, c, k) = (self.a, self.b, self.c, self.sign);
+        let phi = s / c;
+        let (sn, cs) = phi.sin_cos();
+        let c2 = c * c;
+        let c3 = c2 * c;
+        CurvePoint {
+            r: Vec3::new(a * cs, k * a * sn, b * phi),
+            r1: Vec3::new(-a * sn / c, k * a * cs / c, b / c),
+            r2: Vec3::new(-a * cs / c2, -k * a * sn / c2, 0.0),
+            r3: Vec3::new(a * sn / c3, -k * a * cs / c3, 0.0),
+        }
+    }
+
+    fn domain(&self) -> Domain {
+        Domain {
+            s_start: self.s_start,
+            s_end: f64::INFINITY,
+        }
+    }
+}

@@ -1,0 +1,271 @@
+//! `Path`: a validated curve with its speed profile, built from a [`PathSpec`].
+
+use crate::arclength::{ArcLength, ArcLengthError};
+use crate::circle::Circle;
+use crate::curve::{Curve, CurvePoint, Domain};
+use crate::error::PathError;
+use crate::formula::Formula;
+use crate::frame::Frame;
+use crate::helix::Helix;
+use crate::math::{Mat3, Vec3};
+use crate::placement::{Placed, rotation_rpy};
+use crate::profile::SpeedProfile;
+use crate::spec::{CurveSpec, PathSpec, Placement};
+use crate::spline::Spline;
+use crate::validate::{Check, ValidationReport, validate};
+
+/// A validated path: curve r(s) in the base frame, its speed profile and what validation found.
+#[derive(Debug)]
+pub struct Path {
+    spec: PathSpec,
+    curve: Box<dyn Curve>,
+    profile: SpeedProfile,
+    report: ValidationReport,
+}
+
+fn place<C: Curve + 'static>(c: C, p: &Placement) -> Box<dyn Curve> {
+    if p.is_identity() {
+        Box::new(c)
+    } else {
+        let [r, pi, y] = p.rotation.rpy_rad();
+        let rot: Mat3 = rotation_rpy(r, pi, y);
+        Box::new(Placed::new(c, rot, Vec3::from(p.origin)))
+    }
+}
+
+fn arc_error(field: &str, e: ArcLengthError, formula: Option<&Formula>) -> PathError {
+    match e {
+        ArcLengthError::NonFinite { t } => {
+            let coord = formula.and_then(|f| f.non_finite_at(t));
+            let field = match coord {
+                Some(i) => format!("path.{}", ["x", "y", "z"][i]),
+                None => field.to_string(),
+            };
+            PathError::NonFinite {
+                field,
+                what: "the formula or one of its first three derivatives is NaN or infinite".into(),
+                t,
+            }
+        }
+        ArcLengthError::ZeroSpeed { t } => PathError::NonFinite {
+            field: field.to_string(),
+            what: "the speed |dr/dt| is zero (the curve stops; arc length cannot parametrize it)"
+                .into(),
+            t,
+        },
+        ArcLengthError::NoConvergence { t } => PathError::invalid(
+            field,
+            format!("the arc-length table did not converge near t = {t} (is the curve C³ there?)"),
+        ),
+    }
+}
+
+/// Samples a formula on a fine grid of t and reports the first coordinate that is not finite.
+fn check_formula_finite(f: &Formula, t0: f64, t1: f64) -> Result<(), PathError> {
+    let n = 4000;
+    for i in 0..=n {
+        let t = if i == n {
+            t1
+        } else {
+            t0 + (t1 - t0) * i as f64 / n as f64
+        };
+        if let Some(c) = f.non_finite_at(t) {
+            return Err(PathError::NonFinite {
+                field: format!("path.{}", ["x", "y", "z"][c]),
+                what: "the formula or one of its first three derivatives is NaN or infinite".into(),
+                t,
+            });
+        }
+    }
+    Ok(())
+}
+
+impl PathSpec {
+    /// Builds the curve, checks it over its whole domain (one period for endless curves) and
+    /// builds the speed profile.
+    pub fn build(&self) -> Result<Path, PathError> {
+        if !(self.kappa_min.is_finite() && self.kappa_min > 0.0) {
+            return Err(PathError::invalid(
+                "path.kappa_min",
+                format!("expected a positive number [1/m], got {}", self.kappa_min),
+            ));
+        }
+        for (field, v) in [
+            ("path.origin", self.placement.origin),
+            ("path.rpy", self.placement.rotation.rpy_rad()),
+        ] {
+            if !v.iter().all(|x| x.is_finite()) {
+                return Err(PathError::invalid(field, "expected three finite numbers"));
+            }
+        }
+        let positive = |field: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(PathError::invalid(
+                    field,
+                    format!("expected a positive number [m], got {v}"),
+                ))
+            }
+        };
+        let finite = |field: &str, v: f64| {
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(PathError::invalid(
+                    field,
+                    format!("expected a finite number, got {v}"),
+                ))
+            }
+        };
+        let (curve, field, periodic, smooth): (Box<dyn Curve>, &str, Option<f64>, &str) =
+            match &self.curve {
+                &CurveSpec::Helix {
+                    a,
+                    b,
+                    handedness,
+                    s_start,
+                } => {
+                    let h = Helix::new(
+                        positive("path.a", a)?,
+                        positive("path.b", b)?,
+                        handedness,
+                        finite("path.s_start", s_start)?,
+                    );
+                    let period = h.turn_length();
+                    (
+                        place(h, &self.placement),
+                        "path.a",
+                        Some(period),
+                        "C∞ (analytic)",
+                    )
+                }
+                &CurveSpec::Circle { radius, s_start } => {
+                    let c = Circle::new(
+                        positive("path.radius", radius)?,
+                        finite("path.s_start", s_start)?,
+                    );
+                    let period = c.turn_length();
+                    (
+                        place(c, &self.placement),
+                        "path.radius",
+                        Some(period),
+                        "C∞ (analytic)",
+                    )
+                }
+                CurveSpec::Formula {
+                    x,
+                    y,
+                    z,
+                    t0,
+                    t1,
+                    params,
+                } => {
+                    let f = Formula::new(x, y, z, *t0, *t1, params)?;
+                    check_formula_finite(&f, *t0, *t1)?;
+                    let field = "path.x/path.y/path.z";
+                    let arc =
+                        ArcLength::new(f.clone()).map_err(|e| arc_error(field, e, Some(&f)))?;
+                    (
+                        place(arc, &self.placement),
+                        field,
+                        None,
+                        "C³ (formulas differentiated exactly; checked finite)",
+                    )
+                }
+                CurveSpec::Spline {
+                    waypoints,
+                    end_condition,
+                    start_tangent,
+                    end_tangent,
+                    parametrization,
+                } => {
+                    let pts: Vec<Vec3> = waypoints.iter().map(|p| Vec3::from(*p)).collect();
+                    let tangents = match (start_tangent, end_tangent) {
+                        (Some(a), Some(b)) => Some((Vec3::from(*a), Vec3::from(*b))),
+                        (None, None) => None,
+                        (Some(_), None) => {
+                            return Err(PathError::invalid(
+                                "path.end_tangent",
+                                "start_tangent is given, so end_tangent is required too",
+                            ));
+                        }
+                        (None, Some(_)) => {
+                            return Err(PathError::invalid(
+                                "path.start_tangent",
+                                "end_tangent is given, so start_tangent is required too",
+                            ));
+                        }
+                    };
+                    let sp = Spline::new(&pts, *end_condition, tangents, *parametrization)?;
+                    let field = "path.waypoints";
+                    let arc = ArcLength::new(sp).map_err(|e| arc_error(field, e, None))?;
+                    (
+                        place(arc, &self.placement),
+                        field,
+                        None,
+                        "C⁴ (quintic spline)",
+                    )
+                }
+            };
+        let d = curve.domain();
+        let window = match periodic {
+            Some(p) => [d.s_start, d.s_start + p],
+            None => [d.s_start, d.s_end],
+        };
+        let report = validate(
+            curve.as_ref(),
+            &Check {
+                field,
+                window,
+                periodic: periodic.is_some(),
+                kappa_min: self.kappa_min,
+                smoothness: smooth,
+            },
+        )?;
+        let profile = self.profile.build(d)?;
+        Ok(Path {
+            spec: self.clone(),
+            curve,
+            profile,
+            report,
+        })
+    }
+}
+
+impl Path {
+    /// The Serret–Frenet frame, κ and τ at s, eqs. (1)–(4). Allocation-free.
+    pub fn frame(&self, s: f64) -> Frame {
+        Frame::from_point(&self.curve.eval(s))
+    }
+
+    /// r(s) and its first three s-derivatives. Allocation-free.
+    pub fn point(&self, s: f64) -> CurvePoint {
+        self.curve.eval(s)
+    }
+
+    /// The arc-length domain.
+    pub fn domain(&self) -> Domain {
+        self.curve.domain()
+    }
+
+    /// The speed profile ṡ(t).
+    pub fn profile(&self) -> &SpeedProfile {
+        &self.profile
+    }
+
+    /// What validation found.
+    pub fn report(&self) -> &ValidationReport {
+        &self.report
+    }
+
+    /// The spec the path was built from.
+    pub fn spec(&self) -> &PathSpec {
+        &self.spec
+    }
+
+    /// The curve itself.
+    pub fn curve(&self) -> &dyn Curve {
+        self.curve.as_ref()
+    }
+}

@@ -140,3 +140,23 @@ fn builtin_equals_kinova_reference_urdf() {
     let p2 = frame_position(&reference, &d2, reference.tip());
     assert!((p1 - p2).norm() < 1e-15);
 }
+
+/// Gravity at q = (0, π/2, 0, 0, 0, 0, 0) on the older V12 model (two tools agree), with the V12
+/// model of tests/data/gen3_v12.urdf (see its header for what differs and where it comes from).
+#[test]
+fn v12_gravity_at_shoulder_90_deg_matches() {
+    let model = Model::from_urdf_str(
+        include_str!("data/gen3_v12.urdf"),
+        Some("end_effector_link"),
+    )
+    .unwrap();
+    assert_eq!(model.joints()[1].upper, Some(2.41));
+    let mut data = model.new_data();
+    let q = [0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let g = gravity(&model, &mut data, &q);
+    let printed = [-0.0002, -23.4920, 0.2999, -7.1043, -0.0517, -0.9691, -0.056];
+    let decimals = [4, 4, 4, 4, 4, 4, 3];
+    for k in 0..7 {
+        assert_printed(g[k], printed[k], decimals[k], &format!("g_V12[{k}]"));
+    }
+}

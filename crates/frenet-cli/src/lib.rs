@@ -9,6 +9,8 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod cmd;
+pub mod figures;
+pub mod outdir;
 
 /// Path following of robot manipulators with the non-orthogonal Serret–Frenet parametrization.
 #[derive(Debug, Parser)]
@@ -20,6 +22,8 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Simulate a scenario (default: the paper's case study) and write its results.
+    Run(cmd::run::RunArgs),
     /// Inspect and sample paths (`[path]` tables of scenario or path files).
     #[command(subcommand)]
     Path(cmd::path::PathCmd),
@@ -55,6 +59,7 @@ where
 /// Runs a parsed command, writing its normal output to `out`. Returns the exit code.
 pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> anyhow::Result<u8> {
     match cli.command {
+        Command::Run(a) => cmd::run::run(a, out),
         Command::Path(c) => cmd::path::run(c, out),
         Command::Model(c) => cmd::model::run(c, out),
     }

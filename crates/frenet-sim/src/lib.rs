@@ -1,1 +1,17 @@
-//! Closed-loop simulation.
+//! Closed-loop simulation of the paper's controller on a robot model: scenario files, the
+//! closed loop as an ODE, stiff-aware integrators, terminations, metrics.
+
+pub mod closed_loop;
+pub mod integrators;
+pub mod metrics;
+pub mod output;
+pub mod recorder;
+pub mod run;
+pub mod scenario;
+pub mod termination;
+pub mod values;
+
+pub use closed_loop::ClosedLoop;
+pub use run::{RunResult, RunStats, simulate};
+pub use scenario::{Scenario, ScenarioError};
+pub use termination::{Termination, TerminationKind};

@@ -1,0 +1,211 @@
+//! `frenet run [SCENARIO] [--out DIR]`: simulate a scenario and write its results.
+
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use frenet_report::LineStyle;
+use frenet_sim::output::{Summary, write_timeseries_csv};
+use frenet_sim::{RunResult, Scenario, simulate};
+
+use crate::figures::{self, RunSeries};
+use crate::outdir::StagedDir;
+
+/// Arguments of `frenet run`.
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// Scenario file (TOML, see docs/scenario.md). Without it, the paper's case study on the
+    /// built-in Kinova Gen3 (scenarios/paper-helix.toml).
+    pub scenario: Option<PathBuf>,
+    /// Output directory [default: out/<scenario name>/].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Replace an existing result directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Override `simulation.duration` [s] (e.g. a shortened run).
+    #[arg(long)]
+    pub duration: Option<f64>,
+    /// Do not write plots (CSV and summary only).
+    #[arg(long)]
+    pub no_plots: bool,
+    /// No progress bar and no table on stdout.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Loads the scenario named by the arguments (or the built-in paper case), applying overrides.
+pub fn load_scenario(file: Option<&Path>, duration: Option<f64>) -> anyhow::Result<Scenario> {
+    let mut scenario = match file {
+        Some(f) => Scenario::from_file(f)?,
+        None => Scenario::paper(),
+    };
+    if let Some(d) = duration {
+        if !(d.is_finite() && d > 0.0) {
+            bail!("--duration: expected a positive number of seconds, found {d}");
+        }
+        if d < scenario.every {
+            bail!(
+                "--duration: {d} s is shorter than output.every = {} s",
+                scenario.every
+            );
+        }
+        scenario.duration = d;
+    }
+    Ok(scenario)
+}
+
+pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
+    let scenario = load_scenario(args.scenario.as_deref(), args.duration)?;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
+    // Refuse before running anything.
+    let staged = StagedDir::create(&dir, args.force)?;
+
+    let show_progress = !args.quiet && std::io::stderr().is_terminal();
+    let bar = show_progress.then(|| {
+        let bar = indicatif::ProgressBar::new((scenario.duration * 1000.0).round() as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} simulating [{bar:40}] {msg} ({elapsed})",
+            )
+            .expect("static template")
+            .progress_chars("=> "),
+        );
+        bar
+    });
+    let result = simulate(&scenario, true, &mut |t| {
+        if let Some(b) = &bar {
+            b.set_position((t * 1000.0).round() as u64);
+            b.set_message(format!("t = {t:.2} s / {} s", scenario.duration));
+        }
+    });
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+
+    write_results(
+        staged.path(),
+        &scenario,
+        &result,
+        !args.no_plots && scenario.plots,
+    )?;
+    let final_dir = staged.commit()?;
+    if !args.quiet {
+        print_table(out, &scenario, &result, &final_dir)?;
+    }
+    Ok(if result.termination.is_completed() {
+        0
+    } else {
+        3
+    })
+}
+
+/// Writes timeseries.csv, summary.json and the figures into `dir`.
+pub fn write_results(
+    dir: &Path,
+    scenario: &Scenario,
+    result: &RunResult,
+    plots: bool,
+) -> anyhow::Result<()> {
+    let csv = dir.join("timeseries.csv");
+    let mut f =
+        std::fs::File::create(&csv).with_context(|| format!("cannot create {}", csv.display()))?;
+    write_timeseries_csv(&mut f, &result.recorder)
+        .with_context(|| format!("cannot write {}", csv.display()))?;
+    let summary = dir.join("summary.json");
+    let text = serde_json::to_string_pretty(&Summary::new(scenario, result))
+        .context("cannot serialize the summary")?;
+    std::fs::write(&summary, text + "\n")
+        .with_context(|| format!("cannot write {}", summary.display()))?;
+    if plots && result.recorder.rows() > 1 {
+        let bound = |i: usize| 2.0 * scenario.lambda / scenario.k_d[i];
+        let runs = [RunSeries {
+            label: "simulation",
+            rec: &result.recorder,
+            style: LineStyle::Solid,
+        }];
+        figures::write_all(dir, &runs, scenario.n(), &bound, scenario.lambda, 1.0)?;
+    }
+    Ok(())
+}
+
+fn print_table(out: &mut dyn Write, s: &Scenario, r: &RunResult, dir: &Path) -> anyhow::Result<()> {
+    let m = &r.metrics;
+    let after1 = m.e_d_norm.after.iter().find(|w| w.from == 1.0);
+    writeln!(
+        out,
+        "scenario     {} ({} s, {} joints)",
+        s.name,
+        s.duration,
+        s.n()
+    )?;
+    writeln!(out, "termination  {}", r.termination)?;
+    writeln!(
+        out,
+        "wall time    {:.3} s for the integration ({:.0}× real time)",
+        r.stats.wall_time, r.stats.real_time_factor
+    )?;
+    writeln!(out)?;
+    writeln!(
+        out,
+        "{:<44} {:>16} {:>28}",
+        "quantity", "this run", "paper (section 5)"
+    )?;
+    writeln!(
+        out,
+        "{:<44} {:>13.4} mm {:>28}",
+        "peak ‖e_d‖ (at t = {:.3} s)".replace("{:.3}", &format!("{:.3}", m.e_d_norm.peak_time)),
+        m.e_d_norm.peak * 1e3,
+        "slight initial deviation"
+    )?;
+    if let Some(w) = after1 {
+        writeln!(
+            out,
+            "{:<44} {:>13.4} mm {:>28}",
+            "max ‖e_d‖ after 1 s",
+            w.max * 1e3,
+            "0.1–1 mm (experiment)"
+        )?;
+        writeln!(
+            out,
+            "{:<44} {:>13.4} mm {:>28}",
+            "RMS ‖e_d‖ after 1 s",
+            w.rms * 1e3,
+            "smaller in simulation"
+        )?;
+    }
+    let within: Vec<String> = m
+        .e_q_dot
+        .iter()
+        .map(|v| match v.last_exceeded {
+            None => format!("{}:never", v.joint),
+            Some(t) => format!("{}:{t:.2}s", v.joint),
+        })
+        .collect();
+    writeln!(
+        out,
+        "{:<44} {:>16} {:>28}",
+        "|ė_q,i| ≤ 2λ/K_d,i from (last exceeded)",
+        "",
+        format!("ball of radius {:.3} rad/s", 2.0 * s.lambda / s.k_d[0])
+    )?;
+    writeln!(out, "  {}", within.join("  "))?;
+    writeln!(
+        out,
+        "{:<44} {:>16.4} {:>28}",
+        "K at the end",
+        m.k_end,
+        format!("K(0) = {}", s.k0)
+    )?;
+    writeln!(
+        out,
+        "{:<44} {:>11.4} m/rad {:>28}",
+        "min σ(L)", m.sigma_min, "≥ 0.126 (paper-case.md)"
+    )?;
+    writeln!(out)?;
+    writeln!(out, "results in {}", dir.display())?;
+    Ok(())
+}

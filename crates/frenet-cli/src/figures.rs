@@ -1,0 +1,201 @@
+//! The run's figures, the analogues of the paper's Figs. 6–11, built from the recorded series.
+
+use std::path::Path;
+
+use frenet_report::{Band, Figure, LineStyle, Panel, Path3d, Path3dSeries, PlotError, Series};
+use frenet_sim::recorder::Recorder;
+
+/// One named run for overlay figures (a single run for `frenet run`).
+pub struct RunSeries<'a> {
+    pub label: &'a str,
+    pub rec: &'a Recorder,
+    pub style: LineStyle,
+}
+
+fn col(rec: &Recorder, name: &str) -> Vec<f64> {
+    match rec.index(name) {
+        Some(j) => rec.column(j).collect(),
+        None => Vec::new(),
+    }
+}
+
+fn joint_panels(
+    runs: &[RunSeries<'_>],
+    prefix: &str,
+    unit: &str,
+    joints: std::ops::Range<usize>,
+    band: Option<&dyn Fn(usize) -> f64>,
+) -> Vec<Panel> {
+    joints
+        .map(|i| Panel {
+            title: format!("joint {}", i + 1),
+            y_label: unit.to_string(),
+            series: runs
+                .iter()
+                .enumerate()
+                .map(|(k, r)| Series {
+                    label: if runs.len() == 1 {
+                        format!("{prefix}{}", i + 1)
+                    } else {
+                        r.label.to_string()
+                    },
+                    x: col(r.rec, "t"),
+                    y: col(r.rec, &format!("{prefix}{}", i + 1)),
+                    style: r.style,
+                    color: k,
+                })
+                .collect(),
+            band: band.map(|b| Band {
+                label: format!("±2λ/K_d = ±{:.3}", b(i)),
+                lower: -b(i),
+                upper: b(i),
+            }),
+            y_range: None,
+        })
+        .collect()
+}
+
+/// Writes every figure of a run (or of overlaid runs) into `dir`. `bound(i)` is 2λ/K_d,i;
+/// `zoom_from` [s] starts the zoomed e_d figure. Returns the stems written.
+pub fn write_all(
+    dir: &Path,
+    runs: &[RunSeries<'_>],
+    n: usize,
+    bound: &dyn Fn(usize) -> f64,
+    lambda: f64,
+    zoom_from: f64,
+) -> Result<Vec<String>, PlotError> {
+    let mut written = Vec::new();
+    let first = runs[0].rec;
+    let t = col(first, "t");
+    let t_end = t.last().copied().unwrap_or(0.0);
+
+    // Fig. 6: the path in 3D.
+    let points = |rec: &Recorder, a: &str, b: &str, c: &str| -> Vec<[f64; 3]> {
+        let (x, y, z) = (col(rec, a), col(rec, b), col(rec, c));
+        x.iter()
+            .zip(&y)
+            .zip(&z)
+            .map(|((x, y), z)| [*x, *y, *z])
+            .collect()
+    };
+    let mut series: Vec<Path3dSeries> = runs
+        .iter()
+        .enumerate()
+        .map(|(k, r)| Path3dSeries {
+            label: format!("performed ({})", r.label),
+            points: points(r.rec, "p_x", "p_y", "p_z"),
+            style: r.style,
+            color: k,
+        })
+        .collect();
+    series.push(Path3dSeries {
+        label: "desired".into(),
+        points: points(first, "r_x", "r_y", "r_z"),
+        style: LineStyle::Dotted,
+        color: 6,
+    });
+    Path3d {
+        title: "Path in the base frame [m]: desired vs performed".into(),
+        series,
+    }
+    .write(dir, "path_3d")?;
+    written.push("path_3d".to_string());
+
+    // Fig. 7: e_d, full scale and zoomed after the transient.
+    let e_d = |title: &str, x_range| Figure {
+        title: title.to_string(),
+        x_label: "t [s]".into(),
+        panels: (1..=3)
+            .map(|c| Panel {
+                title: format!("e_d{c}"),
+                y_label: "[m]".into(),
+                series: runs
+                    .iter()
+                    .enumerate()
+                    .map(|(k, r)| Series {
+                        label: format!("e_d{c} ({})", r.label),
+                        x: col(r.rec, "t"),
+                        y: col(r.rec, &format!("e_d{c}")),
+                        style: r.style,
+                        color: k,
+                    })
+                    .collect(),
+                band: None,
+                y_range: None,
+            })
+            .collect(),
+        x_range,
+    };
+    e_d("Path following errors e_d", None).write(dir, "e_d")?;
+    written.push("e_d".into());
+    if t_end > zoom_from {
+        e_d(
+            &format!("Path following errors e_d after t = {zoom_from} s"),
+            Some((zoom_from, t_end)),
+        )
+        .write(dir, "e_d_zoom")?;
+        written.push("e_d_zoom".into());
+    }
+
+    // Figs. 8–9: ė_q for large (1–4) and small (5–7) joints with ±2λ/K_d.
+    let large = 0..n.min(4);
+    let small = n.min(4)..n;
+    let groups = [("large", large), ("small", small)];
+    for (name, joints) in groups.iter().cloned() {
+        if joints.is_empty() {
+            continue;
+        }
+        Figure {
+            title: format!("Velocity profile following errors ė_q, {name} joints [rad/s]"),
+            x_label: "t [s]".into(),
+            panels: joint_panels(runs, "e_q_dot", "[rad/s]", joints.clone(), Some(bound)),
+            x_range: None,
+        }
+        .write(dir, &format!("e_q_dot_{name}"))?;
+        written.push(format!("e_q_dot_{name}"));
+        // Figs. 10–11: torques.
+        Figure {
+            title: format!("Control torques u, {name} joints [N·m]"),
+            x_label: "t [s]".into(),
+            panels: joint_panels(runs, "u", "[N·m]", joints, None),
+            x_range: None,
+        }
+        .write(dir, &format!("u_{name}"))?;
+        written.push(format!("u_{name}"));
+    }
+
+    // K(t) and ‖E‖ with λ.
+    let one = |name: &str, title: &str, unit: &str| Panel {
+        title: title.into(),
+        y_label: unit.into(),
+        series: runs
+            .iter()
+            .enumerate()
+            .map(|(k, r)| Series {
+                label: format!("{name} ({})", r.label),
+                x: col(r.rec, "t"),
+                y: col(r.rec, name),
+                style: r.style,
+                color: k,
+            })
+            .collect(),
+        band: None,
+        y_range: None,
+    };
+    let mut e_panel = one("E_norm", "‖E‖ and the dead zone λ", "[1]");
+    e_panel.band = Some(Band {
+        label: format!("λ = {lambda}"),
+        lower: lambda,
+        upper: lambda,
+    });
+    Figure {
+        title: "Adaptive gain K(t) and ‖E‖".into(),
+        x_label: "t [s]".into(),
+        panels: vec![one("K", "K(t)", "[1]"), e_panel],
+        x_range: None,
+    }
+    .write(dir, "gain")?;
+    written.push("gain".into());
+    Ok(written)
+}

@@ -1,0 +1,258 @@
+//! The closed loop of the paper as an ODE in x = (q, q̇, e_q, K, s), 3n + 2 numbers.
+//!
+//! q̇_ref depends on (q, s) only and ė_q uses the state q̇, so u is an explicit function of x:
+//! there is no algebraic loop (paper-case.md).
+
+use std::sync::Arc;
+
+use frenet_control::math::{Mat3xN, Vec3, VecN};
+use frenet_control::{
+    Cascade, CascadeInput, CascadeOutput, Damping, KinematicController, LambdaTracking, NullSpace,
+};
+use frenet_path::{Frame, Path};
+use frenet_robot::{Data, FrameId, Model};
+use nalgebra::{DMatrix, DVector};
+
+use crate::integrators::OdeSystem;
+use crate::scenario::Scenario;
+
+/// Offsets of the parts of x.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Layout {
+    pub n: usize,
+}
+
+impl Layout {
+    pub fn dim(&self) -> usize {
+        3 * self.n + 2
+    }
+    pub fn q(&self) -> std::ops::Range<usize> {
+        0..self.n
+    }
+    pub fn q_dot(&self) -> std::ops::Range<usize> {
+        self.n..2 * self.n
+    }
+    pub fn e_q(&self) -> std::ops::Range<usize> {
+        2 * self.n..3 * self.n
+    }
+    pub fn k(&self) -> usize {
+        3 * self.n
+    }
+    pub fn s(&self) -> usize {
+        3 * self.n + 1
+    }
+}
+
+/// The plant, the path and the controller, with every buffer of a tick allocated once.
+#[derive(Clone, Debug)]
+pub struct ClosedLoop {
+    pub layout: Layout,
+    pub model: Model,
+    pub data: Data,
+    pub path: Arc<Path>,
+    pub cascade: Cascade,
+    pub tip: FrameId,
+    /// The outputs of the last controller evaluation.
+    pub out: CascadeOutput,
+    /// The path frame of the last controller evaluation.
+    pub frame: Frame,
+    /// ṡ of the last controller evaluation [m/s].
+    pub s_dot: f64,
+    /// p of the last controller evaluation [m].
+    pub p: Vec3,
+    j_v: Mat3xN,
+    e_q: VecN,
+    a: DMatrix<f64>,
+    b: DVector<f64>,
+    /// Torque held by a sampled controller [N·m].
+    pub u_held: DVector<f64>,
+}
+
+impl ClosedLoop {
+    /// Builds the loop of a validated scenario.
+    pub fn new(scenario: &Scenario) -> ClosedLoop {
+        let built = scenario.built();
+        let model = built.model.clone();
+        let n = model.nq();
+        let cascade = Cascade {
+            kinematic: KinematicController {
+                k_k: Vec3::from(scenario.k_k),
+                damping: scenario.damping.as_ref().map(|d| Damping {
+                    sigma_threshold: d.sigma_threshold,
+                    mu_max: d.mu_max,
+                }),
+                null_space: scenario
+                    .null_space
+                    .as_ref()
+                    .map(|(gain, posture)| NullSpace {
+                        gain: *gain,
+                        q_posture: VecN::from_column_slice(posture),
+                    }),
+            },
+            dynamic: LambdaTracking {
+                k_p: VecN::from_column_slice(&scenario.k_p),
+                k_d: VecN::from_column_slice(&scenario.k_d),
+                lambda: scenario.lambda,
+                k_max: scenario.k_max,
+            },
+            d_d: Vec3::from(scenario.d_d),
+            d_dot_d: Vec3::from(scenario.d_dot_d),
+        };
+        let path = built.path.clone();
+        let frame = path.frame(path.domain().s_start);
+        ClosedLoop {
+            layout: Layout { n },
+            data: model.new_data(),
+            tip: model.tip(),
+            model,
+            path,
+            cascade,
+            out: CascadeOutput::new(n),
+            frame,
+            s_dot: 0.0,
+            p: Vec3::zeros(),
+            j_v: Mat3xN::zeros(n),
+            e_q: VecN::zeros(n),
+            a: DMatrix::zeros(n, n),
+            b: DVector::zeros(n),
+            u_held: DVector::zeros(n),
+        }
+    }
+
+    /// The initial state x(0) = (q0, q̇0, 0, K0, s_start).
+    pub fn initial_state(&self, scenario: &Scenario) -> Vec<f64> {
+        let l = self.layout;
+        let mut x = vec![0.0; l.dim()];
+        x[l.q()].copy_from_slice(&scenario.q0);
+        x[l.q_dot()].copy_from_slice(&scenario.q_dot0);
+        x[l.k()] = scenario.k0;
+        x[l.s()] = self.path.domain().s_start;
+        x
+    }
+
+    /// Evaluates the whole controller at (t, x) with the given measured q̇: fills `self.out`,
+    /// `self.frame`, `self.p`, `self.s_dot`. Allocation-free.
+    pub fn control_with(&mut self, t: f64, x: &[f64], q_dot: &[f64]) {
+        let l = self.layout;
+        let s = x[l.s()];
+        self.frame = self.path.frame(s);
+        self.s_dot = self.path.profile().s_dot(t);
+        let q = &x[l.q()];
+        self.p = frenet_robot::position_and_jacobian(&self.model, &mut self.data, q, self.tip);
+        for j in 0..l.n {
+            for r in 0..3 {
+                self.j_v[(r, j)] = self.data.jac[(r, j)];
+            }
+        }
+        self.e_q.as_mut_slice().copy_from_slice(&x[l.e_q()]);
+        let input = CascadeInput {
+            frame: &self.frame,
+            s_dot: self.s_dot,
+            p: &self.p,
+            j_v: &self.j_v,
+            q,
+            q_dot,
+            e_q: &self.e_q,
+            k: x[l.k()],
+        };
+        self.cascade.tick(&input, &mut self.out);
+    }
+
+    /// The controller at (t, x) with q̇ taken from the state.
+    pub fn control(&mut self, t: f64, x: &[f64]) {
+        let l = self.layout;
+        // Split borrow: q̇ is read from x, which is not part of self.
+        self.control_with(t, x, &x[l.q_dot()]);
+    }
+
+    /// One step of the semi-implicit method: the stiff velocity feedback −K·K_d·q̇ is taken at
+    /// the end of the step,
+    /// (M + h·K·K_d)·q̇ₖ₊₁ = M·q̇ₖ + h(−n(q,q̇) + K·K_d·q̇_ref − K·K_p·e_q),
+    /// then qₖ₊₁ = qₖ + h·q̇ₖ₊₁, e_q,ₖ₊₁ = e_q,ₖ + h(q̇ₖ₊₁ − q̇_ref), Kₖ₊₁ = Kₖ + h·K̇ₖ,
+    /// sₖ₊₁ = sₖ + h·ṡ(tₖ + h/2). First order; stable for any h on the velocity loop.
+    /// Expects [`ClosedLoop::control`] to have been called at (t, x). Returns false when the
+    /// mass matrix is not positive definite (a broken state). Allocation-free.
+    pub fn semi_implicit_step(&mut self, t: f64, x: &mut [f64], h: f64) -> bool {
+        let l = self.layout;
+        let n = l.n;
+        let k = x[l.k()];
+        frenet_robot::crba(&self.model, &mut self.data, &x[l.q()]);
+        self.a.copy_from(&self.data.m);
+        let nle =
+            frenet_robot::nonlinear_effects(&self.model, &mut self.data, &x[l.q()], &x[l.q_dot()]);
+        let kd = &self.cascade.dynamic.k_d;
+        let kp = &self.cascade.dynamic.k_p;
+        for i in 0..n {
+            let mut mq = 0.0;
+            for j in 0..n {
+                mq += self.a[(i, j)] * x[n + j];
+            }
+            self.b[i] =
+                mq + h * (-nle[i] + k * kd[i] * self.out.q_dot_ref[i] - k * kp[i] * x[2 * n + i]);
+            self.a[(i, i)] += h * k * kd[i];
+        }
+        if frenet_robot::linalg::cholesky_in_place(&mut self.a).is_err() {
+            return false;
+        }
+        frenet_robot::linalg::cholesky_solve_in_place(&self.a, &mut self.b);
+        for i in 0..n {
+            let q_dot_new = self.b[i];
+            x[i] += h * q_dot_new;
+            x[2 * n + i] += h * (q_dot_new - self.out.q_dot_ref[i]);
+            x[n + i] = q_dot_new;
+        }
+        x[l.k()] = k + h * self.out.k_dot;
+        x[l.s()] += h * self.path.profile().s_dot(t + 0.5 * h);
+        true
+    }
+
+    /// q̈ = M⁻¹(u − C q̇ − g) for the given u, eq. (8), into `self.data.q_ddot`.
+    fn forward_dynamics(&mut self, q: &[f64], q_dot: &[f64], u: &DVector<f64>) {
+        frenet_robot::aba(&self.model, &mut self.data, q, q_dot, u.as_slice());
+    }
+
+    /// The plant alone with the held torque `u_held`: (q, q̇)′ = (q̇, q̈). For sampled control.
+    pub fn plant(&mut self) -> HeldPlant<'_> {
+        HeldPlant { cl: self }
+    }
+}
+
+impl OdeSystem for ClosedLoop {
+    fn dim(&self) -> usize {
+        self.layout.dim()
+    }
+
+    /// ẋ = (q̇, q̈, ė_q, K̇, ṡ) with the continuous-time controller.
+    fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+        let l = self.layout;
+        self.control(t, x);
+        let u = std::mem::take(&mut self.out.u);
+        self.forward_dynamics(&x[l.q()], &x[l.q_dot()], &u);
+        self.out.u = u;
+        dx[l.q()].copy_from_slice(&x[l.q_dot()]);
+        dx[l.q_dot()].copy_from_slice(self.data.q_ddot.as_slice());
+        dx[l.e_q()].copy_from_slice(self.out.e_q_dot.as_slice());
+        dx[l.k()] = self.out.k_dot;
+        dx[l.s()] = self.s_dot;
+    }
+}
+
+/// The plant (q, q̇) driven by a held torque, for the sampled controller's substeps.
+pub struct HeldPlant<'a> {
+    cl: &'a mut ClosedLoop,
+}
+
+impl OdeSystem for HeldPlant<'_> {
+    fn dim(&self) -> usize {
+        2 * self.cl.layout.n
+    }
+
+    fn rhs(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
+        let n = self.cl.layout.n;
+        let u = std::mem::take(&mut self.cl.u_held);
+        self.cl.forward_dynamics(&x[..n], &x[n..], &u);
+        self.cl.u_held = u;
+        dx[..n].copy_from_slice(&x[n..]);
+        dx[n..].copy_from_slice(self.cl.data.q_ddot.as_slice());
+    }
+}

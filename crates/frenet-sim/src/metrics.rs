@@ -1,0 +1,184 @@
+//! The numbers a reader of the paper checks, accumulated sample by sample (allocation-free
+//! after construction) and serialized into summary.json.
+
+use serde::Serialize;
+
+/// Transient windows: statistics "after t ≥ w" for each w [s].
+pub const WINDOWS: [f64; 4] = [0.5, 1.0, 2.0, 5.0];
+
+/// Max and RMS over a window.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct WindowStat {
+    /// Start of the window [s] (0 for the whole run).
+    pub from: f64,
+    pub max: f64,
+    pub rms: f64,
+    pub samples: u64,
+    #[serde(skip)]
+    sum_sq: f64,
+}
+
+impl WindowStat {
+    fn add(&mut self, x: f64) {
+        self.max = self.max.max(x);
+        self.sum_sq += x * x;
+        self.samples += 1;
+        self.rms = (self.sum_sq / self.samples as f64).sqrt();
+    }
+}
+
+/// ‖e_d‖ [m].
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct PathErrorMetrics {
+    pub whole: WindowStat,
+    pub after: Vec<WindowStat>,
+    /// The largest ‖e_d‖ and when [m, s].
+    pub peak: f64,
+    pub peak_time: f64,
+}
+
+/// Per-joint |ė_q,i| against the paper's bound 2λ/K_d,i [rad/s].
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct VelocityErrorMetrics {
+    pub joint: usize,
+    pub bound: f64,
+    pub max_abs: f64,
+    /// max |ė_q,i| after each window.
+    pub after: Vec<WindowStat>,
+    /// The last sample time at which |ė_q,i| > bound, if any [s].
+    pub last_exceeded: Option<f64>,
+}
+
+/// Range of a per-joint signal against its limits.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct RangeMetrics {
+    pub joint: usize,
+    pub min: f64,
+    pub max: f64,
+    pub lower_limit: Option<f64>,
+    pub upper_limit: Option<f64>,
+    /// Whether the range stayed within [lower, upper] (true when unlimited).
+    pub within: bool,
+}
+
+/// Every metric of a run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Metrics {
+    pub e_d_norm: PathErrorMetrics,
+    pub e_q_dot: Vec<VelocityErrorMetrics>,
+    /// K at the end of the run.
+    pub k_end: f64,
+    pub e_norm_max: f64,
+    /// Torque ranges against the continuous limits (`lower_limit` = −limit) [N·m].
+    pub torque: Vec<RangeMetrics>,
+    /// The hard limits, where the model has them [N·m].
+    pub torque_hard_limit: Vec<Option<f64>>,
+    /// Joint ranges against the position limits [rad or m].
+    pub joints: Vec<RangeMetrics>,
+    pub sigma_min: f64,
+    pub sigma_min_time: f64,
+}
+
+impl Metrics {
+    /// Empty metrics for an n-joint arm with the given bounds and limits.
+    pub fn new(
+        bounds: &[f64],
+        torque_limits: &[Option<f64>],
+        torque_hard: &[Option<f64>],
+        joint_limits: &[(Option<f64>, Option<f64>)],
+    ) -> Self {
+        let n = bounds.len();
+        let windows = || {
+            WINDOWS
+                .iter()
+                .map(|&w| WindowStat {
+                    from: w,
+                    ..Default::default()
+                })
+                .collect::<Vec<_>>()
+        };
+        let range = |joint, lo, hi| RangeMetrics {
+            joint,
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            lower_limit: lo,
+            upper_limit: hi,
+            within: true,
+        };
+        Metrics {
+            e_d_norm: PathErrorMetrics {
+                after: windows(),
+                ..Default::default()
+            },
+            e_q_dot: (0..n)
+                .map(|i| VelocityErrorMetrics {
+                    joint: i + 1,
+                    bound: bounds[i],
+                    max_abs: 0.0,
+                    after: windows(),
+                    last_exceeded: None,
+                })
+                .collect(),
+            k_end: 0.0,
+            e_norm_max: 0.0,
+            torque: (0..n)
+                .map(|i| range(i + 1, torque_limits[i].map(|l| -l), torque_limits[i]))
+                .collect(),
+            torque_hard_limit: torque_hard.to_vec(),
+            joints: (0..n)
+                .map(|i| range(i + 1, joint_limits[i].0, joint_limits[i].1))
+                .collect(),
+            sigma_min: f64::INFINITY,
+            sigma_min_time: 0.0,
+        }
+    }
+
+    /// Adds one sample. Allocation-free.
+    pub fn add(
+        &mut self,
+        t: f64,
+        e_d_norm: f64,
+        e_q_dot: &[f64],
+        e_norm: f64,
+        k: f64,
+        u: &[f64],
+        q: &[f64],
+        sigma_min: f64,
+    ) {
+        let m = &mut self.e_d_norm;
+        m.whole.add(e_d_norm);
+        for w in m.after.iter_mut().filter(|w| t >= w.from) {
+            w.add(e_d_norm);
+        }
+        if e_d_norm > m.peak {
+            m.peak = e_d_norm;
+            m.peak_time = t;
+        }
+        for (v, &e) in self.e_q_dot.iter_mut().zip(e_q_dot) {
+            v.max_abs = v.max_abs.max(e.abs());
+            for w in v.after.iter_mut().filter(|w| t >= w.from) {
+                w.add(e.abs());
+            }
+            if e.abs() > v.bound {
+                v.last_exceeded = Some(t);
+            }
+        }
+        self.k_end = k;
+        self.e_norm_max = self.e_norm_max.max(e_norm);
+        for (r, &x) in self
+            .torque
+            .iter_mut()
+            .zip(u)
+            .chain(self.joints.iter_mut().zip(q))
+        {
+            r.min = r.min.min(x);
+            r.max = r.max.max(x);
+            r.within &=
+                r.lower_limit.is_none_or(|lo| x >= lo) && r.upper_limit.is_none_or(|hi| x <= hi);
+        }
+        if sigma_min < self.sigma_min {
+            self.sigma_min = sigma_min;
+            self.sigma_min_time = t;
+        }
+    }
+}

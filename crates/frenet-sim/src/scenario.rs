@@ -1,0 +1,651 @@
+//! Scenario files (TOML): raw serde types that refuse unknown keys, then a validated
+//! [`Scenario`] with every default filled in. The format is documented in docs/scenario.md.
+
+use std::path::{Path as FsPath, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use crate::values::ScalarOrList;
+
+/// The scenario of the paper's case study (`scenarios/paper-helix.toml`), built in so that
+/// `frenet run` with no argument reproduces it.
+pub const PAPER_HELIX_TOML: &str = include_str!("../../../scenarios/paper-helix.toml");
+
+/// A scenario file as written (before validation).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Name used for the default output directory; defaults to the file stem.
+    pub name: Option<String>,
+    /// Free text.
+    pub description: Option<String>,
+    pub robot: RobotSection,
+    pub path: frenet_path::PathSpec,
+    pub controller: ControllerSection,
+    #[serde(default)]
+    pub simulation: SimulationSection,
+    #[serde(default)]
+    pub output: OutputSection,
+}
+
+/// `[robot]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSection {
+    /// A built-in model name (`kinova-gen3`, `kinova-gen3-vision`).
+    pub model: Option<String>,
+    /// A URDF file, relative to the scenario file.
+    pub urdf: Option<PathBuf>,
+    /// The guidance-point frame of a URDF (default: the last link).
+    pub tip: Option<String>,
+    /// Rotor inertia per joint [kg·m²] (scalar or list), 0 by default.
+    pub armature: Option<ScalarOrList>,
+    /// Initial configuration [deg].
+    pub q0_deg: Option<Vec<f64>>,
+    /// Initial configuration [rad].
+    pub q0: Option<Vec<f64>>,
+    /// Initial joint velocities [rad/s], 0 by default.
+    pub q_dot0: Option<Vec<f64>>,
+}
+
+/// `[controller]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSection {
+    pub kinematic: KinematicSection,
+    pub dynamic: DynamicSection,
+}
+
+/// `[controller.kinematic]`: eq. (14).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct KinematicSection {
+    /// K_k [1/s]: scalar or 3 values.
+    pub k_k: ScalarOrList,
+    /// d_d [m], default 0.
+    pub d_d: Option<[f64; 3]>,
+    /// ḋ_d [m/s], default 0.
+    pub d_dot_d: Option<[f64; 3]>,
+    /// Damped least squares near singular L (off by default).
+    pub damping: Option<DampingSection>,
+    /// Null-space posture term (off by default).
+    pub null_space: Option<NullSpaceSection>,
+}
+
+/// `[controller.kinematic.damping]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DampingSection {
+    /// ε [m/rad]: damping acts when σ_min(L) < ε.
+    pub sigma_threshold: f64,
+    /// μ_max [m/rad].
+    pub mu_max: f64,
+}
+
+/// `[controller.kinematic.null_space]`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct NullSpaceSection {
+    /// k_0 [1/s].
+    pub gain: f64,
+    /// Posture [deg]; or `q_posture` [rad]; default q0.
+    pub q_posture_deg: Option<Vec<f64>>,
+    pub q_posture: Option<Vec<f64>>,
+}
+
+/// `[controller.dynamic]`: eqs. (16)–(18).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DynamicSection {
+    /// Only `"lambda-tracking"`.
+    #[serde(rename = "type")]
+    pub kind: String,
+    pub k_p: ScalarOrList,
+    pub k_d: ScalarOrList,
+    pub lambda: f64,
+    /// K(0).
+    pub k0: f64,
+    /// Optional upper bound on K.
+    pub k_max: Option<f64>,
+}
+
+/// `[simulation]`.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    /// [s], default 30.
+    pub duration: Option<f64>,
+    /// `"continuous"` (default) or `"sampled"`.
+    pub control: Option<String>,
+    /// `"semi-implicit"` (default), `"radau5"`, `"rk4"`.
+    pub integrator: Option<String>,
+    /// Fixed step [s] (semi-implicit, rk4), default 1e-3.
+    pub step: Option<f64>,
+    /// Relative / absolute tolerance (radau5), default 1e-6 / 1e-8.
+    pub rtol: Option<f64>,
+    pub atol: Option<f64>,
+    /// Control rate [Hz] for `control = "sampled"`, default 1000.
+    pub control_rate: Option<f64>,
+    /// Plant RK4 substeps per control period for `control = "sampled"`, default 10.
+    pub substeps: Option<u32>,
+    /// When the run leaves the model's validity.
+    #[serde(default)]
+    pub limits: LimitsSection,
+}
+
+/// `[simulation.limits]`: terminations.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LimitsSection {
+    /// Stop when a joint leaves its position limits (default true).
+    pub stop_at_joint_limits: Option<bool>,
+    /// Stop when |u_i| exceeds this multiple of the hard torque limit (default 10).
+    pub torque_factor: Option<f64>,
+    /// Stop when any |q̇_i| exceeds this [rad/s] (default 100).
+    pub max_q_dot: Option<f64>,
+    /// Stop when σ_min(L) falls below this [m/rad] (default 1e-4).
+    pub min_sigma: Option<f64>,
+}
+
+/// `[output]`.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSection {
+    /// Sample period of the written time series [s], default 1e-3.
+    pub every: Option<f64>,
+    /// Write plots (default true).
+    pub plots: Option<bool>,
+}
+
+/// An error in a scenario: the file, the field and what was expected.
+#[derive(Debug, thiserror::Error)]
+#[error("{file}: {field}: {message}")]
+pub struct ScenarioError {
+    /// The scenario file (or `<built-in paper case>`).
+    pub file: String,
+    /// The dotted field path, e.g. `controller.dynamic.k_p[3]`.
+    pub field: String,
+    pub message: String,
+}
+
+/// How the controller is timed.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case", tag = "type")]
+pub enum ControlMode {
+    /// Continuous-time law evaluated inside the integrator (the paper's simulation).
+    Continuous,
+    /// Law evaluated at `rate` [Hz] and held (zero-order hold); plant integrated by RK4 substeps.
+    Sampled { rate: f64, substeps: u32 },
+}
+
+/// The integrator of a continuous-time run.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case", tag = "type")]
+pub enum IntegratorKind {
+    /// Velocity feedback taken at the end of the step (first order, stable at 1 ms on the stiff loop).
+    SemiImplicit { step: f64 },
+    /// Radau IIA (order 5), adaptive with step-doubling error control.
+    Radau5 { rtol: f64, atol: f64 },
+    /// Classical explicit RK4 with a fixed step (non-stiff models only).
+    Rk4 { step: f64 },
+}
+
+/// Termination thresholds.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Limits {
+    pub stop_at_joint_limits: bool,
+    pub torque_factor: f64,
+    pub max_q_dot: f64,
+    pub min_sigma: f64,
+}
+
+/// A validated scenario with every default resolved. Serialized into summary.json.
+#[derive(Clone, Debug, Serialize)]
+pub struct Scenario {
+    pub name: String,
+    pub description: String,
+    /// The file it came from, if any.
+    pub source: Option<PathBuf>,
+    /// The robot: a built-in name or a URDF path (resolved).
+    pub robot: String,
+    pub tip: Option<String>,
+    pub armature: Vec<f64>,
+    /// q0 [rad].
+    pub q0: Vec<f64>,
+    /// q̇(0) [rad/s].
+    pub q_dot0: Vec<f64>,
+    pub path: frenet_path::PathSpec,
+    pub k_k: [f64; 3],
+    pub d_d: [f64; 3],
+    pub d_dot_d: [f64; 3],
+    pub damping: Option<DampingSection>,
+    /// k_0 and q_posture [rad].
+    pub null_space: Option<(f64, Vec<f64>)>,
+    pub k_p: Vec<f64>,
+    pub k_d: Vec<f64>,
+    pub lambda: f64,
+    pub k0: f64,
+    pub k_max: Option<f64>,
+    pub duration: f64,
+    pub control: ControlMode,
+    pub integrator: IntegratorKind,
+    pub limits: Limits,
+    pub every: f64,
+    pub plots: bool,
+    /// Built objects (not serialized).
+    #[serde(skip)]
+    pub built: Option<Built>,
+}
+
+/// The model and path a scenario builds.
+#[derive(Clone, Debug)]
+pub struct Built {
+    pub model: frenet_robot::Model,
+    pub path: std::sync::Arc<frenet_path::Path>,
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn from_file(file: &FsPath) -> Result<Scenario, ScenarioError> {
+        let shown = file.display().to_string();
+        let text = std::fs::read_to_string(file).map_err(|e| ScenarioError {
+            file: shown.clone(),
+            field: "(file)".into(),
+            message: format!("cannot read: {e}"),
+        })?;
+        let stem = file
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scenario".into());
+        Scenario::from_toml(&text, &shown, &stem, file.parent())
+    }
+
+    /// The built-in paper case.
+    pub fn paper() -> Scenario {
+        Scenario::from_toml(
+            PAPER_HELIX_TOML,
+            "<built-in paper case>",
+            "paper-helix",
+            None,
+        )
+        .expect("the built-in paper scenario is valid")
+    }
+
+    /// Parses and validates TOML text. `file` is used in messages, `stem` as the default name,
+    /// `base_dir` to resolve a relative `robot.urdf`.
+    pub fn from_toml(
+        text: &str,
+        file: &str,
+        stem: &str,
+        base_dir: Option<&FsPath>,
+    ) -> Result<Scenario, ScenarioError> {
+        let err = |field: &str, message: String| ScenarioError {
+            file: file.to_string(),
+            field: field.to_string(),
+            message,
+        };
+        let de = toml::Deserializer::parse(text)
+            .map_err(|e| err("(syntax)", e.to_string().trim().to_string()))?;
+        let raw: ScenarioFile = serde_path_to_error::deserialize(de).map_err(|e| {
+            let field = e.path().to_string();
+            err(&field, e.into_inner().message().trim().to_string())
+        })?;
+        resolve(raw, file, stem, base_dir)
+    }
+
+    /// Number of joints.
+    pub fn n(&self) -> usize {
+        self.q0.len()
+    }
+
+    /// The built model and path.
+    pub fn built(&self) -> &Built {
+        self.built
+            .as_ref()
+            .expect("a validated scenario carries its built model and path")
+    }
+}
+
+fn check_finite(field: &str, x: f64) -> Result<f64, String> {
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(format!("{field}: expected a finite number, found {x}"))
+    }
+}
+
+fn positive(field: &str, x: f64) -> Result<f64, (String, String)> {
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err((
+            field.to_string(),
+            format!("expected a positive finite number, found {x}"),
+        ))
+    }
+}
+
+fn list(
+    field: &str,
+    v: &ScalarOrList,
+    n: usize,
+    must_be_positive: bool,
+) -> Result<Vec<f64>, (String, String)> {
+    let values = v.expand(n).map_err(|m| (field.to_string(), m))?;
+    for (i, x) in values.iter().enumerate() {
+        let f = if matches!(v, ScalarOrList::List(_)) {
+            format!("{field}[{i}]")
+        } else {
+            field.to_string()
+        };
+        if must_be_positive {
+            positive(&f, *x)?;
+        } else if !x.is_finite() || *x < 0.0 {
+            return Err((
+                f,
+                format!("expected a non-negative finite number, found {x}"),
+            ));
+        }
+    }
+    Ok(values)
+}
+
+fn joint_vector(
+    field: &str,
+    v: &[f64],
+    n: usize,
+    scale: f64,
+) -> Result<Vec<f64>, (String, String)> {
+    if v.len() != n {
+        return Err((
+            field.to_string(),
+            format!("expected {n} values (one per joint), found {}", v.len()),
+        ));
+    }
+    v.iter()
+        .enumerate()
+        .map(|(i, x)| {
+            check_finite(&format!("{field}[{i}]"), *x)
+                .map(|x| x * scale)
+                .map_err(|m| (format!("{field}[{i}]"), m))
+        })
+        .collect()
+}
+
+fn resolve(
+    raw: ScenarioFile,
+    file: &str,
+    stem: &str,
+    base_dir: Option<&FsPath>,
+) -> Result<Scenario, ScenarioError> {
+    let r = resolve_inner(&raw, base_dir);
+    let (mut scenario, built) = r.map_err(|(field, message)| ScenarioError {
+        file: file.to_string(),
+        field,
+        message,
+    })?;
+    scenario.name = raw.name.clone().unwrap_or_else(|| stem.to_string());
+    scenario.source = base_dir.map(|d| d.join(format!("{stem}.toml")));
+    scenario.built = Some(built);
+    Ok(scenario)
+}
+
+type Field = (String, String);
+
+fn resolve_inner(
+    raw: &ScenarioFile,
+    base_dir: Option<&FsPath>,
+) -> Result<(Scenario, Built), Field> {
+    let f = |field: &str, m: String| (field.to_string(), m);
+    // [robot]
+    let rb = &raw.robot;
+    let (mut model, robot_name) = match (&rb.model, &rb.urdf) {
+        (Some(_), Some(_)) => {
+            return Err(f("robot", "give either `model` or `urdf`, not both".into()));
+        }
+        (None, None) => {
+            return Err(f(
+                "robot",
+                "expected `model = \"kinova-gen3\"` or `urdf = \"file.urdf\"`".into(),
+            ));
+        }
+        (Some(name), None) => {
+            if rb.tip.is_some() {
+                return Err(f(
+                    "robot.tip",
+                    "only used with `urdf`; the built-in models fix their tip frame".into(),
+                ));
+            }
+            let m =
+                frenet_robot::Model::builtin(name).map_err(|e| f("robot.model", e.to_string()))?;
+            (m, name.clone())
+        }
+        (None, Some(urdf)) => {
+            let full = match base_dir {
+                Some(d) if urdf.is_relative() => d.join(urdf),
+                _ => urdf.clone(),
+            };
+            let m = frenet_robot::Model::from_urdf_file(&full, rb.tip.as_deref())
+                .map_err(|e| f("robot.urdf", e.to_string()))?;
+            (m, full.display().to_string())
+        }
+    };
+    let n = model.nq();
+    let armature = match &rb.armature {
+        Some(a) => list("robot.armature", a, n, false)?,
+        None => vec![0.0; n],
+    };
+    model
+        .set_armature(&armature)
+        .map_err(|e| f("robot.armature", e.to_string()))?;
+    let q0 = match (&rb.q0_deg, &rb.q0) {
+        (Some(_), Some(_)) => {
+            return Err(f("robot", "give either `q0_deg` or `q0`, not both".into()));
+        }
+        (None, None) => {
+            return Err(f(
+                "robot.q0_deg",
+                format!(
+                    "missing: the initial configuration ({n} values, degrees), or `q0` in radians"
+                ),
+            ));
+        }
+        (Some(v), None) => joint_vector("robot.q0_deg", v, n, std::f64::consts::PI / 180.0)?,
+        (None, Some(v)) => joint_vector("robot.q0", v, n, 1.0)?,
+    };
+    let q_dot0 = match &rb.q_dot0 {
+        Some(v) => joint_vector("robot.q_dot0", v, n, 1.0)?,
+        None => vec![0.0; n],
+    };
+    // [path]
+    let path = raw.path.build().map_err(|e| f("path", e.to_string()))?;
+    // [controller]
+    let kin = &raw.controller.kinematic;
+    let k_k_v = list("controller.kinematic.k_k", &kin.k_k, 3, true)?;
+    let k_k = [k_k_v[0], k_k_v[1], k_k_v[2]];
+    let vec3 = |field: &str, v: Option<[f64; 3]>| -> Result<[f64; 3], Field> {
+        let v = v.unwrap_or([0.0; 3]);
+        for (i, x) in v.iter().enumerate() {
+            check_finite(field, *x).map_err(|m| (format!("{field}[{i}]"), m))?;
+        }
+        Ok(v)
+    };
+    let d_d = vec3("controller.kinematic.d_d", kin.d_d)?;
+    let d_dot_d = vec3("controller.kinematic.d_dot_d", kin.d_dot_d)?;
+    if let Some(d) = &kin.damping {
+        positive(
+            "controller.kinematic.damping.sigma_threshold",
+            d.sigma_threshold,
+        )?;
+        positive("controller.kinematic.damping.mu_max", d.mu_max)?;
+    }
+    let null_space = match &kin.null_space {
+        None => None,
+        Some(ns) => {
+            positive("controller.kinematic.null_space.gain", ns.gain)?;
+            let posture = match (&ns.q_posture_deg, &ns.q_posture) {
+                (Some(_), Some(_)) => {
+                    return Err(f(
+                        "controller.kinematic.null_space",
+                        "give either `q_posture_deg` or `q_posture`".into(),
+                    ));
+                }
+                (Some(v), None) => joint_vector(
+                    "controller.kinematic.null_space.q_posture_deg",
+                    v,
+                    n,
+                    std::f64::consts::PI / 180.0,
+                )?,
+                (None, Some(v)) => {
+                    joint_vector("controller.kinematic.null_space.q_posture", v, n, 1.0)?
+                }
+                (None, None) => q0.clone(),
+            };
+            Some((ns.gain, posture))
+        }
+    };
+    let dy = &raw.controller.dynamic;
+    if dy.kind != "lambda-tracking" {
+        return Err(f(
+            "controller.dynamic.type",
+            format!("expected \"lambda-tracking\", found \"{}\"", dy.kind),
+        ));
+    }
+    let k_p = list("controller.dynamic.k_p", &dy.k_p, n, true)?;
+    let k_d = list("controller.dynamic.k_d", &dy.k_d, n, true)?;
+    let lambda = positive("controller.dynamic.lambda", dy.lambda)?;
+    let k0 = positive("controller.dynamic.k0", dy.k0)?;
+    if let Some(k_max) = dy.k_max {
+        positive("controller.dynamic.k_max", k_max)?;
+        if k_max < k0 {
+            return Err(f(
+                "controller.dynamic.k_max",
+                format!("must be at least k0 = {k0}, found {k_max}"),
+            ));
+        }
+    }
+    // [simulation]
+    let sim = &raw.simulation;
+    let duration = positive("simulation.duration", sim.duration.unwrap_or(30.0))?;
+    let step = positive("simulation.step", sim.step.unwrap_or(1e-3))?;
+    let control = match sim.control.as_deref().unwrap_or("continuous") {
+        "continuous" => {
+            if sim.control_rate.is_some() || sim.substeps.is_some() {
+                return Err(f(
+                    "simulation.control_rate",
+                    "only used with `control = \"sampled\"`".into(),
+                ));
+            }
+            ControlMode::Continuous
+        }
+        "sampled" => {
+            let rate = positive(
+                "simulation.control_rate",
+                sim.control_rate.unwrap_or(1000.0),
+            )?;
+            let substeps = sim.substeps.unwrap_or(10);
+            if substeps == 0 {
+                return Err(f("simulation.substeps", "expected at least 1".into()));
+            }
+            ControlMode::Sampled { rate, substeps }
+        }
+        other => {
+            return Err(f(
+                "simulation.control",
+                format!("expected \"continuous\" or \"sampled\", found \"{other}\""),
+            ));
+        }
+    };
+    let integrator = match (sim.integrator.as_deref(), control) {
+        (Some("rk4"), _) | (None, ControlMode::Sampled { .. }) => IntegratorKind::Rk4 { step },
+        (Some(other), ControlMode::Sampled { .. }) => {
+            return Err(f(
+                "simulation.integrator",
+                format!(
+                    "a sampled controller integrates the plant with \"rk4\" substeps, found \"{other}\""
+                ),
+            ));
+        }
+        (None | Some("semi-implicit"), _) => IntegratorKind::SemiImplicit { step },
+        (Some("radau5"), _) => IntegratorKind::Radau5 {
+            rtol: positive("simulation.rtol", sim.rtol.unwrap_or(1e-6))?,
+            atol: positive("simulation.atol", sim.atol.unwrap_or(1e-8))?,
+        },
+        (Some(other), _) => {
+            return Err(f(
+                "simulation.integrator",
+                format!("expected \"semi-implicit\", \"radau5\" or \"rk4\", found \"{other}\""),
+            ));
+        }
+    };
+    if !matches!(integrator, IntegratorKind::Radau5 { .. })
+        && (sim.rtol.is_some() || sim.atol.is_some())
+    {
+        return Err(f(
+            "simulation.rtol",
+            "tolerances are only used with `integrator = \"radau5\"`".into(),
+        ));
+    }
+    if step > duration {
+        return Err(f(
+            "simulation.step",
+            format!("the step {step} s is longer than the duration {duration} s"),
+        ));
+    }
+    let lim = &sim.limits;
+    let limits = Limits {
+        stop_at_joint_limits: lim.stop_at_joint_limits.unwrap_or(true),
+        torque_factor: positive(
+            "simulation.limits.torque_factor",
+            lim.torque_factor.unwrap_or(10.0),
+        )?,
+        max_q_dot: positive(
+            "simulation.limits.max_q_dot",
+            lim.max_q_dot.unwrap_or(100.0),
+        )?,
+        min_sigma: positive("simulation.limits.min_sigma", lim.min_sigma.unwrap_or(1e-4))?,
+    };
+    // [output]
+    let every = positive("output.every", raw.output.every.unwrap_or(1e-3))?;
+    if every > duration {
+        return Err(f(
+            "output.every",
+            format!("the sample period {every} s is longer than the duration {duration} s"),
+        ));
+    }
+    let scenario = Scenario {
+        name: String::new(),
+        description: raw.description.clone().unwrap_or_default(),
+        source: None,
+        robot: robot_name,
+        tip: rb.tip.clone(),
+        armature,
+        q0,
+        q_dot0,
+        path: raw.path.clone(),
+        k_k,
+        d_d,
+        d_dot_d,
+        damping: kin.damping.clone(),
+        null_space,
+        k_p,
+        k_d,
+        lambda,
+        k0,
+        k_max: dy.k_max,
+        duration,
+        control,
+        integrator,
+        limits,
+        every,
+        plots: raw.output.plots.unwrap_or(true),
+        built: None,
+    };
+    Ok((
+        scenario,
+        Built {
+            model,
+            path: std::sync::Arc::new(path),
+        },
+    ))
+}

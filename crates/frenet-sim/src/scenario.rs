@@ -613,6 +613,25 @@ fn resolve_inner(
             format!("the sample period {every} s is longer than the duration {duration} s"),
         ));
     }
+    // Samples fall on steps (or control periods) so that recorded values are computed, not interpolated.
+    let base = match (control, integrator) {
+        (ControlMode::Sampled { rate, .. }, _) => Some(("simulation.control_rate", 1.0 / rate)),
+        (_, IntegratorKind::SemiImplicit { step } | IntegratorKind::Rk4 { step }) => {
+            Some(("simulation.step", step))
+        }
+        _ => None,
+    };
+    if let Some((what, period)) = base {
+        let ratio = every / period;
+        if (ratio - ratio.round()).abs() > 1e-9 * ratio.max(1.0) || ratio.round() < 1.0 {
+            return Err(f(
+                "output.every",
+                format!(
+                    "must be a whole multiple of the period set by {what} ({period} s), found {every} s"
+                ),
+            ));
+        }
+    }
     let scenario = Scenario {
         name: String::new(),
         description: raw.description.clone().unwrap_or_default(),

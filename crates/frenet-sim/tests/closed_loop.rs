@@ -1,0 +1,286 @@
+//! The closed loop on the paper's case: stability of the integrators, agreement of the fast
+//! default with the reference, the properties of eqs. (15) and (18), determinism.
+
+use frenet_sim::integrators::OdeSystem;
+use frenet_sim::integrators::rk4::Rk4;
+use frenet_sim::scenario::PAPER_HELIX_TOML;
+use frenet_sim::{ClosedLoop, Scenario, TerminationKind, simulate};
+
+fn scenario(edit: &[(&str, &str)]) -> Scenario {
+    let mut text = PAPER_HELIX_TOML.to_string();
+    for (from, to) in edit {
+        assert!(text.contains(from), "{from}");
+        text = text.replacen(from, to, 1);
+    }
+    Scenario::from_toml(&text, "test.toml", "test", None).unwrap()
+}
+
+fn column(r: &frenet_sim::RunResult, name: &str) -> Vec<f64> {
+    r.recorder.column(r.recorder.index(name).unwrap()).collect()
+}
+
+#[test]
+fn kinematic_only_loop_decays_as_eq_15_on_the_gen3() {
+    // q̇ = q̇_ref imposed exactly: only (q, s) evolve.
+    struct Kinematic(ClosedLoop);
+    impl OdeSystem for Kinematic {
+        fn dim(&self) -> usize {
+            8
+        }
+        fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+            let l = self.0.layout;
+            let mut full = vec![0.0; l.dim()];
+            full[l.q()].copy_from_slice(&x[..7]);
+            full[l.k()] = 1.0;
+            full[l.s()] = x[7];
+            self.0.control(t, &full);
+            dx[..7].copy_from_slice(self.0.out.q_dot_ref.as_slice());
+            dx[7] = self.0.s_dot;
+        }
+    }
+    let s = Scenario::paper();
+    let mut sys = Kinematic(ClosedLoop::new(&s));
+    let mut x: Vec<f64> = s.q0.clone();
+    x.push(0.0);
+    let mut dx = vec![0.0; 8];
+    sys.rhs(0.0, &x, &mut dx);
+    let e0 = sys.0.out.kinematic.e_d;
+    let mut rk4 = Rk4::new(8);
+    let h = 1e-4;
+    for k in 0..1000 {
+        rk4.step(&mut sys, k as f64 * h, &mut x, h);
+        if (k + 1) % 100 == 0 {
+            let t = (k + 1) as f64 * h;
+            sys.rhs(t, &x, &mut dx);
+            let e = sys.0.out.kinematic.e_d;
+            for i in 0..3 {
+                let expected = (-50.0 * t).exp() * e0[i];
+                assert!(
+                    (e[i] - expected).abs() < 1e-10,
+                    "t = {t}, e_d{}: {} vs {}",
+                    i + 1,
+                    e[i],
+                    expected
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn semi_implicit_default_agrees_with_radau5_reference() {
+    let fast = simulate(
+        &scenario(&[("duration = 30.0", "duration = 5.0")]),
+        true,
+        &mut |_| {},
+    );
+    let reference = simulate(
+        &scenario(&[
+            ("duration = 30.0", "duration = 5.0"),
+            (
+                "integrator = \"semi-implicit\"\nstep = 0.001",
+                "integrator = \"radau5\"\nrtol = 1e-8\natol = 1e-10",
+            ),
+        ]),
+        true,
+        &mut |_| {},
+    );
+    assert!(fast.termination.is_completed() && reference.termination.is_completed());
+    let (t, a, b) = (
+        column(&fast, "t"),
+        column(&fast, "e_d_norm"),
+        column(&reference, "e_d_norm"),
+    );
+    assert_eq!(a.len(), b.len());
+    let mut worst = 0.0_f64;
+    let mut worst_after = 0.0_f64;
+    for i in 0..a.len() {
+        let d = (a[i] - b[i]).abs();
+        worst = worst.max(d);
+        if t[i] >= 1.0 {
+            worst_after = worst_after.max(d);
+        }
+    }
+    // Figures stated in README: about 1.5e-4 m during the transient, 4e-6 m after 1 s.
+    assert!(worst < 3e-4, "max |Δ‖e_d‖| = {worst:e} m");
+    assert!(
+        worst_after < 1e-5,
+        "max |Δ‖e_d‖| after 1 s = {worst_after:e} m"
+    );
+}
+
+#[test]
+fn semi_implicit_converges_at_first_order() {
+    let run = |step: &str, every: &str| {
+        let r = simulate(
+            &scenario(&[
+                ("duration = 30.0", "duration = 0.2"),
+                ("step = 0.001", step),
+                ("every = 0.001", every),
+            ]),
+            true,
+            &mut |_| {},
+        );
+        assert!(r.termination.is_completed());
+        *column(&r, "q5").last().unwrap()
+    };
+    let reference = {
+        let r = simulate(
+            &scenario(&[
+                ("duration = 30.0", "duration = 0.2"),
+                (
+                    "integrator = \"semi-implicit\"\nstep = 0.001",
+                    "integrator = \"radau5\"\nrtol = 1e-11\natol = 1e-13",
+                ),
+            ]),
+            true,
+            &mut |_| {},
+        );
+        *column(&r, "q5").last().unwrap()
+    };
+    let e1 = (run("step = 0.002", "every = 0.002") - reference).abs();
+    let e2 = (run("step = 0.001", "every = 0.002") - reference).abs();
+    let e3 = (run("step = 0.0005", "every = 0.002") - reference).abs();
+    let (o1, o2) = ((e1 / e2).log2(), (e2 / e3).log2());
+    assert!(
+        (o1 - 1.0).abs() < 0.3 && (o2 - 1.0).abs() < 0.3,
+        "orders {o1}, {o2} ({e1:e} {e2:e} {e3:e})"
+    );
+}
+
+#[test]
+fn adaptive_gain_grows_only_outside_the_dead_zone() {
+    // On the paper's gains ‖E‖ stays above λ = 0.1 for the whole 30 s (gravity is held by
+    // K·K_p·e_q, so ‖E‖ ≈ ‖g‖/K); a wider dead zone shows both regimes.
+    let r = simulate(
+        &scenario(&[
+            ("duration = 30.0", "duration = 3.0"),
+            ("lambda = 0.1", "lambda = 3.0"),
+        ]),
+        true,
+        &mut |_| {},
+    );
+    let (k, e) = (column(&r, "K"), column(&r, "E_norm"));
+    let mut grew = 0;
+    let mut held = 0;
+    for i in 0..k.len() - 1 {
+        assert!(k[i + 1] >= k[i], "K decreased at sample {i}");
+        // One sample per step: K̇ₖ = 0 exactly iff ‖Eₖ‖ ≤ λ.
+        if e[i] <= 3.0 {
+            assert_eq!(
+                k[i + 1],
+                k[i],
+                "K changed inside the dead zone at sample {i}"
+            );
+            held += 1;
+        } else {
+            assert!(
+                k[i + 1] > k[i],
+                "K did not grow outside the dead zone at sample {i}"
+            );
+            grew += 1;
+        }
+    }
+    assert!(
+        grew > 10 && held > 10,
+        "both regimes must occur: grew {grew}, held {held}"
+    );
+}
+
+#[test]
+fn explicit_rk4_at_1ms_ends_with_a_divergence_termination() {
+    let r = simulate(
+        &scenario(&[
+            ("duration = 30.0", "duration = 1.0"),
+            ("integrator = \"semi-implicit\"", "integrator = \"rk4\""),
+        ]),
+        true,
+        &mut |_| {},
+    );
+    assert!(
+        matches!(
+            r.termination.kind,
+            TerminationKind::Diverged | TerminationKind::NonFinite | TerminationKind::TorqueLimit
+        ),
+        "{}",
+        r.termination
+    );
+    assert!(r.termination.time < 0.1, "{}", r.termination);
+    // What was computed before is kept, and is finite.
+    assert!(r.recorder.rows() >= 1);
+    assert!(r.recorder.data.iter().all(|v| v.is_finite()));
+}
+
+#[test]
+fn sampled_1khz_controller_diverges_on_the_bare_model_and_is_stable_with_armature() {
+    let sampled = "integrator = \"semi-implicit\"\nstep = 0.001";
+    let bare = simulate(
+        &scenario(&[
+            ("duration = 30.0", "duration = 1.0"),
+            (sampled, "control = \"sampled\"\ncontrol_rate = 1000.0"),
+        ]),
+        false,
+        &mut |_| {},
+    );
+    assert!(!bare.termination.is_completed(), "{}", bare.termination);
+    assert!(bare.termination.time < 0.05, "{}", bare.termination);
+    let with_armature = simulate(
+        &scenario(&[
+            ("q0_deg", "armature = 0.1\nq0_deg"),
+            (
+                sampled,
+                "control = \"sampled\"\ncontrol_rate = 1000.0\nsubsteps = 4",
+            ),
+        ]),
+        false,
+        &mut |_| {},
+    );
+    assert!(
+        with_armature.termination.is_completed(),
+        "{}",
+        with_armature.termination
+    );
+    assert!(
+        with_armature.metrics.e_d_norm.after[1].max < 5e-3,
+        "{:?}",
+        with_armature.metrics.e_d_norm
+    );
+}
+
+#[test]
+fn same_scenario_twice_gives_identical_output() {
+    let s = scenario(&[("duration = 30.0", "duration = 2.0")]);
+    let (a, b) = (
+        simulate(&s, true, &mut |_| {}),
+        simulate(&s, true, &mut |_| {}),
+    );
+    let (mut ca, mut cb) = (Vec::new(), Vec::new());
+    frenet_sim::output::write_timeseries_csv(&mut ca, &a.recorder).unwrap();
+    frenet_sim::output::write_timeseries_csv(&mut cb, &b.recorder).unwrap();
+    assert!(ca.len() > 1000);
+    assert_eq!(ca, cb);
+}
+
+#[test]
+fn a_state_that_overflows_ends_with_a_non_finite_termination() {
+    // With the divergence guards opened wide, explicit RK4 runs until the state is inf/NaN.
+    let r = simulate(
+        &scenario(&[
+            ("duration = 30.0", "duration = 1.0"),
+            ("integrator = \"semi-implicit\"", "integrator = \"rk4\""),
+            (
+                "[output]",
+                "[simulation.limits]\nmax_q_dot = 1e300\ntorque_factor = 1e300\nstop_at_joint_limits = false\nmin_sigma = 1e-300\n\n[output]",
+            ),
+        ]),
+        true,
+        &mut |_| {},
+    );
+    assert_eq!(
+        r.termination.kind,
+        TerminationKind::NonFinite,
+        "{}",
+        r.termination
+    );
+    assert!(r.termination.time < 1.0);
+}

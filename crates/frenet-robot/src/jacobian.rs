@@ -18,8 +18,12 @@ pub fn frame_jacobian(model: &Model, data: &mut Data, frame: FrameId) {
 
 #[inline(always)]
 fn fill_columns(model: &Model, data: &mut Data, frame: FrameId, p: &Vec3) {
-    data.jac.fill(0.0);
+    // On a chain the joints moving the frame are 0..=b; the other columns are zero.
     let mut b = model.frames[frame.0].body;
+    let first_zero = b.map_or(0, |b| b + 1);
+    for j in first_zero..model.nq() {
+        data.jac.column_mut(j).fill(0.0);
+    }
     while let Some(j) = b {
         let z = data.body_rot[j].column(2).into_owned();
         let mut col = data.jac.column_mut(j);
@@ -27,6 +31,9 @@ fn fill_columns(model: &Model, data: &mut Data, frame: FrameId, p: &Vec3) {
             col[0] = z.x;
             col[1] = z.y;
             col[2] = z.z;
+            col[3] = 0.0;
+            col[4] = 0.0;
+            col[5] = 0.0;
         } else {
             let v = z.cross(&(p - data.body_pos[j]));
             col[0] = v.x;
@@ -60,7 +67,7 @@ pub fn position_and_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: F
                     data.body_pos[i] = pj + rj * body.trans + r.column(2) * q[i];
                     data.body_rot[i] = r;
                 } else {
-                    let (s, c) = q[i].sin_cos();
+                    let (s, c) = crate::math::sin_cos(q[i]);
                     data.body_pos[i] = pj + rj * body.trans;
                     data.body_rot[i] = rot_times_rz(&(rj * body.rot), s, c);
                 }

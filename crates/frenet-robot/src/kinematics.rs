@@ -14,7 +14,7 @@ pub(crate) fn joint_placement(body: &Body, qi: f64) -> (Mat3, Vec3) {
         let z = body.rot.column(2);
         (body.rot, body.trans + z * qi)
     } else {
-        let (s, c) = qi.sin_cos();
+        let (s, c) = crate::math::sin_cos(qi);
         (rot_times_rz(&body.rot, s, c), body.trans)
     }
 }

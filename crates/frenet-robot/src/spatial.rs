@@ -121,15 +121,17 @@ impl Inertia {
     /// `Xᵀ I X`: the inertia expressed about the parent origin in parent coordinates.
     #[inline(always)]
     pub fn in_parent(&self, r: &Mat3, p: &Vec3) -> Inertia {
+        // Ī' = R Ī Rᵀ − m [p]×² − [p]×[h']× − [h']×[p]×, with [a]×[b]× = b aᵀ − (a·b) 1.
         let ir = r * self.i * r.transpose();
-        let hr = r * self.h;
-        let px = skew(p);
-        let hx = skew(&hr);
-        Inertia {
-            m: self.m,
-            h: hr + p * self.m,
-            i: ir - px * hx - hx * px - px * px * self.m,
-        }
+        let h = r * self.h;
+        let m = self.m;
+        let d = 2.0 * p.dot(&h) + m * p.norm_squared();
+        let mp = p * m;
+        let mut i = ir - (h + mp) * p.transpose() - p * h.transpose();
+        i[(0, 0)] += d;
+        i[(1, 1)] += d;
+        i[(2, 2)] += d;
+        Inertia { m, h: h + mp, i }
     }
 
     /// The inertia of the union of two bodies given in the same frame.

@@ -313,7 +313,7 @@ fn jacobian_equals_central_differences_of_fk() {
 fn rk4_step(model: &Model, d: &mut Data, q: &mut [f64], v: &mut [f64], h: f64) {
     let n = q.len();
     let zero = vec![0.0; n];
-    let mut f = |q: &[f64], v: &[f64], d: &mut Data| -> (Vec<f64>, Vec<f64>) {
+    let f = |q: &[f64], v: &[f64], d: &mut Data| -> (Vec<f64>, Vec<f64>) {
         (
             v.to_vec(),
             aba(model, d, q, v, &zero).iter().copied().collect(),

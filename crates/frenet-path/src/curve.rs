@@ -54,4 +54,9 @@ pub trait Curve: Send + Sync + std::fmt::Debug {
     fn param_at(&self, _s: f64) -> Option<f64> {
         None
     }
+    /// The Serret–Frenet frame at s, eqs. (1)–(4). Curves with a closed-form frame may
+    /// override this; the result must equal `Frame::from_point(&self.eval(s))`. Allocation-free.
+    fn frame(&self, s: f64) -> crate::frame::Frame {
+        crate::frame::Frame::from_point(&self.eval(s))
+    }
 }

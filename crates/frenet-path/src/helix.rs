@@ -1,6 +1,7 @@
 //! The circular helix of eq. (19).
 
 use crate::curve::{Curve, CurvePoint, Domain};
+use crate::frame::Frame;
 use crate::math::Vec3;
 
 /// Which way a helix winds around its axis (+z).
@@ -23,6 +24,8 @@ pub struct Helix {
     c: f64,
     sign: f64,
     s_start: f64,
+    kappa: f64,
+    tau: f64,
 }
 
 impl Helix {
@@ -33,12 +36,15 @@ impl Helix {
             Handedness::Right => 1.0,
             Handedness::Left => -1.0,
         };
+        let c = a.hypot(b);
         Helix {
             a,
             b,
-            c: a.hypot(b),
+            c,
             sign,
             s_start,
+            kappa: a / (c * c),
+            tau: sign * b / (c * c),
         }
     }
 
@@ -66,6 +72,22 @@ impl Curve for Helix {
             r1: Vec3::new(-a * sn / c, k * a * cs / c, b / c),
             r2: Vec3::new(-a * cs / c2, -k * a * sn / c2, 0.0),
             r3: Vec3::new(a * sn / c3, -k * a * cs / c3, 0.0),
+        }
+    }
+
+    /// Closed form: T = r′, N = (−cos, ∓sin, 0), B = T × N = (±b sin, −b cos, ±a)/c,
+    /// κ = a/c², τ = ±b/c² (eqs. 1, 4 applied to eq. 19).
+    fn frame(&self, s: f64) -> Frame {
+        let (a, b, c, k) = (self.a, self.b, self.c, self.sign);
+        let phi = s / c;
+        let (sn, cs) = phi.sin_cos();
+        Frame {
+            r: Vec3::new(a * cs, k * a * sn, b * phi),
+            t: Vec3::new(-a * sn / c, k * a * cs / c, b / c),
+            n: Vec3::new(-cs, -k * sn, 0.0),
+            b: Vec3::new(k * b * sn / c, -b * cs / c, k * a / c),
+            kappa: self.kappa,
+            tau: self.tau,
         }
     }
 

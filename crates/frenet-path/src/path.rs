@@ -236,7 +236,7 @@ impl PathSpec {
 impl Path {
     /// The Serret–Frenet frame, κ and τ at s, eqs. (1)–(4). Allocation-free.
     pub fn frame(&self, s: f64) -> Frame {
-        Frame::from_point(&self.curve.eval(s))
+        self.curve.frame(s)
     }
 
     /// r(s) and its first three s-derivatives. Allocation-free.

@@ -1,6 +1,7 @@
 //! A rigid placement (rotation + translation) of another curve in the base frame.
 
 use crate::curve::{Curve, CurvePoint, Domain};
+use crate::frame::Frame;
 use crate::math::{Mat3, Vec3};
 
 /// The curve `inner` moved rigidly: r(s) = R·r_inner(s) + p. Rigid motions keep the arc
@@ -42,6 +43,18 @@ impl<C: Curve> Curve for Placed<C> {
 
     fn domain(&self) -> Domain {
         self.inner.domain()
+    }
+
+    fn frame(&self, s: f64) -> Frame {
+        let f = self.inner.frame(s);
+        let rot = &self.rotation;
+        Frame {
+            r: rot * f.r + self.origin,
+            t: rot * f.t,
+            n: rot * f.n,
+            b: rot * f.b,
+            ..f
+        }
     }
 
     fn param_at(&self, s: f64) -> Option<f64> {

@@ -1,7 +1,7 @@
 //! The built-in helix of eq. (19) against its closed-form invariants, and frame identities.
 
 use frenet_path::math::{Mat3, Vec3};
-use frenet_path::{CurveSpec, Handedness, PathSpec, Placement, Rotation};
+use frenet_path::{Curve, CurveSpec, Handedness, PathSpec, Placement, Rotation};
 
 const A: f64 = 0.5;
 const B: f64 = 0.05;
@@ -25,6 +25,9 @@ fn paper_helix_invariants_match_closed_form() {
     for s in samples() {
         let f = p.frame(s);
         assert!((f.kappa - A / c2).abs() < 1e-12, "κ at s = {s}");
+        // Also from the derivatives r′, r″, r‴ through eqs. (1), (4).
+        let g = frenet_path::Frame::from_point(&p.point(s));
+        assert!((g.kappa - A / c2).abs() < 1e-12 && (g.tau - B / c2).abs() < 1e-12);
         assert!((f.tau - B / c2).abs() < 1e-12, "τ at s = {s}");
         assert!(
             (p.point(s).r1.norm() - 1.0).abs() < 1e-12,
@@ -33,6 +36,31 @@ fn paper_helix_invariants_match_closed_form() {
         let sm = f.s_mat();
         assert!((sm.transpose() * sm - Mat3::identity()).abs().max() < 1e-12);
         assert!((sm.determinant() - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn closed_form_frame_equals_frame_from_derivatives() {
+    for handedness in [Handedness::Right, Handedness::Left] {
+        let h = frenet_path::Helix::new(A, B, handedness, 0.0);
+        let placed = frenet_path::Placed::new(
+            h,
+            frenet_path::rotation_rpy(0.3, -0.2, 1.1),
+            Vec3::new(1.0, 2.0, 3.0),
+        );
+        for s in samples() {
+            for (f, g) in [
+                (h.frame(s), frenet_path::Frame::from_point(&h.eval(s))),
+                (
+                    placed.frame(s),
+                    frenet_path::Frame::from_point(&placed.eval(s)),
+                ),
+            ] {
+                assert!((f.s_mat() - g.s_mat()).abs().max() < 1e-14, "S at s = {s}");
+                assert!((f.r - g.r).norm() < 1e-14);
+                assert!((f.kappa - g.kappa).abs() < 1e-14 && (f.tau - g.tau).abs() < 1e-14);
+            }
+        }
     }
 }
 

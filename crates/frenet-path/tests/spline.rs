@@ -38,10 +38,10 @@ fn spline_passes_through_every_waypoint() {
 
 #[test]
 fn dense_spline_reproduces_helix_invariants() {
-    // Spacing 0.02 m of arc length (≈ 0.04 rad of turn) over 2 turns; checked between the points
+    // Spacing 0.1 m of arc length (≈ 0.2 rad, 32 points per turn) over 2 turns; checked between the points
     // away from the ends (the natural end conditions r‴ = r⁗ = 0 differ from the helix's),
     // i.e. on the middle turn and a half.
-    let ds = 0.02;
+    let ds = 0.1;
     let pts = helix_points(ds, 2.0);
     for knots in [Knots::Chord, Knots::Centripetal] {
         let sp = Spline::new(&pts, EndCondition::Natural, None, knots).unwrap();
@@ -58,6 +58,7 @@ fn dense_spline_reproduces_helix_invariants() {
             worst.0 = worst.0.max((f.kappa / kappa - 1.0).abs());
             worst.1 = worst.1.max((f.tau / tau - 1.0).abs());
         }
+        eprintln!("{knots:?}: worst relative κ, τ errors {worst:?}");
         assert!(
             worst.0 < 1e-3 && worst.1 < 1e-3,
             "{knots:?}: relative κ, τ errors {worst:?}"

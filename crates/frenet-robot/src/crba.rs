@@ -3,11 +3,11 @@
 use nalgebra::DMatrix;
 
 use crate::data::Data;
-use crate::kinematics::update_local;
+use crate::kinematics::{update_local, update_world};
 use crate::math::Vec3;
 use crate::model::Model;
 use crate::rnea::joint_force;
-use crate::spatial::{Force, Inertia};
+use crate::spatial::{Force, Inertia, Motion};
 
 /// `I S` for the joint motion subspace S = (e_z, 0) (revolute) or (0, e_z) (prismatic).
 #[inline(always)]
@@ -26,32 +26,53 @@ pub(crate) fn inertia_times_joint(i: &Inertia, prismatic: bool) -> Force {
 }
 
 /// The joint-space inertia matrix M(q) of eq. (8) [kg·m², kg·m, kg] at `q`, armature added to the
-/// diagonal. Composite inertias are accumulated from the tip to the base in body coordinates;
-/// M_ij = S_jᵀ X… I^c_i S_i. Both triangles of `data.m` are filled; also returned.
+/// diagonal. Composite inertias I^c_i are accumulated from the tip to the base in body
+/// coordinates; M_ii = S_iᵀ I^c_i S_i, and M_ji = S_jᵀ (I^c_i S_i) for j < i with both factors
+/// taken to base coordinates (independent products instead of a chain of transforms per column).
+/// Both triangles of `data.m` are filled; also returned. Fills the placements of `data` as
+/// [`crate::forward_kinematics`] does.
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
     update_local(model, data, q);
+    update_world(model, data);
     let n = model.nq();
+    // The model is a serial chain (every body is an ancestor or descendant of every other),
+    // so the loops below write every entry of M.
     for i in 0..n {
         data.ic[i] = model.bodies[i].inertia;
     }
-    // The model is a serial chain (every body is an ancestor or descendant of every other),
-    // so the loops below write every entry of M.
     for i in (0..n).rev() {
         let body = &model.bodies[i];
         let ici = data.ic[i];
-        let mut f = inertia_times_joint(&ici, body.prismatic);
+        let f = inertia_times_joint(&ici, body.prismatic);
         data.m[(i, i)] = joint_force(&f, body.prismatic) + model.armature[i];
-        let mut j = i;
-        while let Some(pj) = model.bodies[j].parent {
-            f = f.in_parent(&data.local_rot[j], &data.local_pos[j]);
-            j = pj;
-            let mji = joint_force(&f, model.bodies[j].prismatic);
-            data.m[(j, i)] = mji;
-            data.m[(i, j)] = mji;
-        }
+        // I^c_i S_i and S_i in base coordinates.
+        let r = &data.body_rot[i];
+        let o = &data.body_pos[i];
+        let fw = f.in_parent(r, o);
+        data.f[i] = fw;
+        let z = r.column(2).into_owned();
+        data.a[i] = if body.prismatic {
+            Motion {
+                w: Vec3::zeros(),
+                v: z,
+            }
+        } else {
+            Motion {
+                w: z,
+                v: o.cross(&z),
+            }
+        };
         if let Some(p) = body.parent {
             let up = ici.in_parent(&data.local_rot[i], &data.local_pos[i]);
             data.ic[p] = data.ic[p].add(&up);
+        }
+    }
+    for i in 0..n {
+        let fw = data.f[i];
+        for j in 0..i {
+            let mji = data.a[j].dot(&fw);
+            data.m[(j, i)] = mji;
+            data.m[(i, j)] = mji;
         }
     }
     &data.m

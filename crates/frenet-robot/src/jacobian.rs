@@ -3,7 +3,7 @@
 
 use crate::data::Data;
 use crate::kinematics::{frame_position, joint_placement, rot_times_rz};
-use crate::math::Vec3;
+use crate::math::{Vec3, mul3};
 use crate::model::{FrameId, Model};
 
 /// Fills `data.jac` (6×n) with the Jacobian of `frame`, after
@@ -63,13 +63,13 @@ pub fn position_and_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: F
                 let rj = data.body_rot[j];
                 let pj = data.body_pos[j];
                 if body.prismatic {
-                    let r = rj * body.rot;
+                    let r = mul3(&rj, &body.rot);
                     data.body_pos[i] = pj + rj * body.trans + r.column(2) * q[i];
                     data.body_rot[i] = r;
                 } else {
                     let (s, c) = crate::math::sin_cos(q[i]);
                     data.body_pos[i] = pj + rj * body.trans;
-                    data.body_rot[i] = rot_times_rz(&(rj * body.rot), s, c);
+                    data.body_rot[i] = rot_times_rz(&mul3(&rj, &body.rot), s, c);
                 }
             }
         }

@@ -3,7 +3,7 @@
 use nalgebra::{Rotation3, Translation3, UnitQuaternion};
 
 use crate::data::Data;
-use crate::math::{Iso3, Mat3, Vec3};
+use crate::math::{Iso3, Mat3, Vec3, mul3};
 use crate::model::{Body, FrameId, Model};
 
 /// `parent_from_body` of one body at joint coordinate `qi`: the fixed placement composed with
@@ -53,7 +53,7 @@ pub(crate) fn update_world(model: &Model, data: &mut Data) {
             Some(j) => {
                 let rj = data.body_rot[j];
                 data.body_pos[i] = data.body_pos[j] + rj * p;
-                data.body_rot[i] = rj * r;
+                data.body_rot[i] = mul3(&rj, &r);
             }
         }
     }
@@ -83,7 +83,7 @@ pub fn frame_rotation(model: &Model, data: &Data, frame: FrameId) -> Mat3 {
     let f = &model.frames[frame.0];
     match f.body {
         None => f.rot,
-        Some(b) => data.body_rot[b] * f.rot,
+        Some(b) => mul3(&data.body_rot[b], &f.rot),
     }
 }
 

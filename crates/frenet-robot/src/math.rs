@@ -62,7 +62,7 @@ const PIO2_LO: f64 = 2.0222662487959506e-21;
 /// as fast as `f64::sin_cos`, and seven independent calls pipeline well.
 #[inline(always)]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    if !(x.abs() < 1e5) {
+    if x.is_nan() || x.abs() >= 1e5 {
         return x.sin_cos();
     }
     // k = round(x · 2/π) by the 1.5·2⁵² trick (no libm call on baseline x86-64).
@@ -95,6 +95,47 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
         2 => (-s, -c),
         _ => (-c, s),
     }
+}
+
+/// `a · b` for 3×3 matrices, written out (nalgebra's generic product is not always inlined).
+#[inline(always)]
+pub(crate) fn mul3(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut c = Mat3::zeros();
+    for j in 0..3 {
+        let (b0, b1, b2) = (b[(0, j)], b[(1, j)], b[(2, j)]);
+        c[(0, j)] = a[(0, 0)] * b0 + a[(0, 1)] * b1 + a[(0, 2)] * b2;
+        c[(1, j)] = a[(1, 0)] * b0 + a[(1, 1)] * b1 + a[(1, 2)] * b2;
+        c[(2, j)] = a[(2, 0)] * b0 + a[(2, 1)] * b1 + a[(2, 2)] * b2;
+    }
+    c
+}
+
+/// `a · bᵀ` for 3×3 matrices.
+#[inline(always)]
+pub(crate) fn mul3_tr(a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut c = Mat3::zeros();
+    for j in 0..3 {
+        let (b0, b1, b2) = (b[(j, 0)], b[(j, 1)], b[(j, 2)]);
+        c[(0, j)] = a[(0, 0)] * b0 + a[(0, 1)] * b1 + a[(0, 2)] * b2;
+        c[(1, j)] = a[(1, 0)] * b0 + a[(1, 1)] * b1 + a[(1, 2)] * b2;
+        c[(2, j)] = a[(2, 0)] * b0 + a[(2, 1)] * b1 + a[(2, 2)] * b2;
+    }
+    c
+}
+
+/// `R S Rᵀ` for a symmetric S (the result is symmetric; six entries computed).
+#[inline(always)]
+pub(crate) fn rotate_symmetric(r: &Mat3, s: &Mat3) -> Mat3 {
+    let a = mul3(r, s);
+    let mut c = Mat3::zeros();
+    for i in 0..3 {
+        for j in 0..=i {
+            let x = a[(i, 0)] * r[(j, 0)] + a[(i, 1)] * r[(j, 1)] + a[(i, 2)] * r[(j, 2)];
+            c[(i, j)] = x;
+            c[(j, i)] = x;
+        }
+    }
+    c
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 //! A placement `parent_from_child = (R, p)` has `R` rotating child coordinates into parent
 //! coordinates and `p` the child origin in parent coordinates.
 
-use crate::math::{Mat3, Vec3, skew};
+use crate::math::{Mat3, Vec3, mul3, mul3_tr, rotate_symmetric, skew};
 
 /// A spatial motion vector (velocity or acceleration) `(ω, v)`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -122,7 +122,7 @@ impl Inertia {
     #[inline(always)]
     pub fn in_parent(&self, r: &Mat3, p: &Vec3) -> Inertia {
         // Ī' = R Ī Rᵀ − m [p]×² − [p]×[h']× − [h']×[p]×, with [a]×[b]× = b aᵀ − (a·b) 1.
-        let ir = r * self.i * r.transpose();
+        let ir = rotate_symmetric(r, &self.i);
         let h = r * self.h;
         let m = self.m;
         let d = 2.0 * p.dot(&h) + m * p.norm_squared();
@@ -192,14 +192,13 @@ impl ArticulatedInertia {
     /// `Xᵀ I X`: the inertia about the parent origin in parent coordinates.
     #[inline(always)]
     pub fn in_parent(&self, r: &Mat3, p: &Vec3) -> Self {
-        let rt = r.transpose();
-        let a = r * self.a * rt;
-        let b = r * self.b * rt;
-        let c = r * self.c * rt;
+        let a = rotate_symmetric(r, &self.a);
+        let b = mul3_tr(&mul3(r, &self.b), r);
+        let c = rotate_symmetric(r, &self.c);
         let px = skew(p);
-        let b2 = b + px * c;
+        let b2 = b + mul3(&px, &c);
         ArticulatedInertia {
-            a: a + px * b.transpose() - b2 * px,
+            a: a + mul3_tr(&px, &b) - mul3(&b2, &px),
             b: b2,
             c,
         }

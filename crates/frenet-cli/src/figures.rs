@@ -96,7 +96,7 @@ pub fn write_all(
         color: 6,
     });
     Path3d {
-        title: "Path in the base frame [m]: desired vs performed".into(),
+        title: "Path in the base frame [m] (z up): desired vs performed".into(),
         series,
     }
     .write(dir, "path_3d")?;

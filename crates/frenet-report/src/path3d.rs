@@ -66,10 +66,11 @@ impl Path3d {
         let mut chart = ChartBuilder::on(root)
             .caption(&self.title, (FAMILY, 22))
             .margin(20)
+            // plotters draws its second axis vertically: pass (x, z, y) so that z is up.
             .build_cartesian_3d(
                 ranges[0].0..ranges[0].1,
-                ranges[1].0..ranges[1].1,
                 ranges[2].0..ranges[2].1,
+                ranges[1].0..ranges[1].1,
             )
             .map_err(|e| e.to_string())?;
         chart.with_projection(|mut p| {
@@ -93,7 +94,7 @@ impl Path3d {
                 .iter()
                 .step_by(step)
                 .filter(|p| p.iter().all(|v| v.is_finite()))
-                .map(|p| (p[0], p[1], p[2]))
+                .map(|p| (p[0], p[2], p[1]))
                 .collect();
             let style = ShapeStyle::from(&color).stroke_width(2);
             let anno = match s.style {

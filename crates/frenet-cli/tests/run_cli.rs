@@ -20,7 +20,11 @@ fn frenet(args: &[&str]) -> (anyhow::Result<u8>, String) {
 }
 
 fn repo(p: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p).display().to_string()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(p)
+        .display()
+        .to_string()
 }
 
 #[test]
@@ -35,32 +39,80 @@ fn run_writes_every_output_and_refuses_to_overwrite() {
     for f in ["timeseries.csv", "summary.json"] {
         assert!(out.join(f).is_file(), "{f}");
     }
-    for stem in ["path_3d", "e_d", "e_d_zoom", "e_q_dot_large", "e_q_dot_small", "u_large", "u_small", "gain"] {
+    for stem in [
+        "path_3d",
+        "e_d",
+        "e_d_zoom",
+        "e_q_dot_large",
+        "e_q_dot_small",
+        "u_large",
+        "u_small",
+        "gain",
+    ] {
         for ext in ["png", "svg"] {
             let f = out.join(format!("{stem}.{ext}"));
-            assert!(std::fs::metadata(&f).map(|m| m.len() > 1000).unwrap_or(false), "{}", f.display());
+            assert!(
+                std::fs::metadata(&f)
+                    .map(|m| m.len() > 1000)
+                    .unwrap_or(false),
+                "{}",
+                f.display()
+            );
         }
     }
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let header = csv.lines().next().unwrap();
-    assert!(header.starts_with("t,s,s_dot,e_d1,e_d2,e_d3,e_d_norm,q1,"), "{header}");
-    assert!(header.ends_with("p_x,p_y,p_z,r_x,r_y,r_z,sigma_min"), "{header}");
+    assert!(
+        header.starts_with("t,s,s_dot,e_d1,e_d2,e_d3,e_d_norm,q1,"),
+        "{header}"
+    );
+    assert!(
+        header.ends_with("p_x,p_y,p_z,r_x,r_y,r_z,sigma_min"),
+        "{header}"
+    );
     assert_eq!(header.split(',').count(), 16 + 6 * 7);
     assert_eq!(csv.lines().count(), 1 + 1501);
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["termination"]["kind"], "completed");
     assert_eq!(summary["scenario"]["name"], "paper-helix");
-    assert!(summary["metrics"]["e_d_norm"]["after"][1]["max"].as_f64().unwrap() < 2e-3);
+    assert!(
+        summary["metrics"]["e_d_norm"]["after"][1]["max"]
+            .as_f64()
+            .unwrap()
+            < 2e-3
+    );
     assert_eq!(summary["metrics"]["e_q_dot"].as_array().unwrap().len(), 7);
 
     // A second run into the same directory is refused unless --force.
     let (r, _) = frenet(&["run", "--out", &out_s, "--duration", "0.5", "--no-plots"]);
     let msg = format!("{:#}", r.unwrap_err());
-    assert!(msg.contains("already exists") && msg.contains("--force"), "{msg}");
-    let (r, _) = frenet(&["run", "--out", &out_s, "--duration", "0.5", "--no-plots", "--force", "-q"]);
+    assert!(
+        msg.contains("already exists") && msg.contains("--force"),
+        "{msg}"
+    );
+    let (r, _) = frenet(&[
+        "run",
+        "--out",
+        &out_s,
+        "--duration",
+        "0.5",
+        "--no-plots",
+        "--force",
+        "-q",
+    ]);
     assert_eq!(r.unwrap(), 0);
-    assert_eq!(std::fs::read_to_string(out.join("timeseries.csv")).unwrap().lines().count(), 1 + 501);
-    assert!(!out.join("e_d.png").exists(), "--force replaces the whole directory");
+    assert_eq!(
+        std::fs::read_to_string(out.join("timeseries.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        1 + 501
+    );
+    assert!(
+        !out.join("e_d.png").exists(),
+        "--force replaces the whole directory"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -69,13 +121,32 @@ fn a_bad_scenario_writes_nothing() {
     let dir = scratch("bad");
     let text = std::fs::read_to_string(repo("scenarios/paper-helix.toml")).unwrap();
     let bad = dir.join("bad.toml");
-    std::fs::write(&bad, text.replace("-1.54, -106.32, -87.16]", "-1.54, -106.32]")).unwrap();
+    std::fs::write(
+        &bad,
+        text.replace("-1.54, -106.32, -87.16]", "-1.54, -106.32]"),
+    )
+    .unwrap();
     let out = dir.join("result");
-    let (r, _) = frenet(&["run", &bad.display().to_string(), "--out", &out.display().to_string()]);
+    let (r, _) = frenet(&[
+        "run",
+        &bad.display().to_string(),
+        "--out",
+        &out.display().to_string(),
+    ]);
     let msg = format!("{:#}", r.unwrap_err());
-    assert!(msg.contains("bad.toml") && msg.contains("robot.q0_deg"), "{msg}");
-    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert_eq!(left, vec![std::ffi::OsString::from("bad.toml")], "nothing but the input may remain");
+    assert!(
+        msg.contains("bad.toml") && msg.contains("robot.q0_deg"),
+        "{msg}"
+    );
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        left,
+        vec![std::ffi::OsString::from("bad.toml")],
+        "nothing but the input may remain"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -84,12 +155,28 @@ fn a_diverging_run_keeps_its_results_and_exits_with_3() {
     let dir = scratch("rk4");
     let text = std::fs::read_to_string(repo("scenarios/paper-helix.toml")).unwrap();
     let f = dir.join("rk4.toml");
-    std::fs::write(&f, text.replace("integrator = \"semi-implicit\"", "integrator = \"rk4\"")).unwrap();
+    std::fs::write(
+        &f,
+        text.replace("integrator = \"semi-implicit\"", "integrator = \"rk4\""),
+    )
+    .unwrap();
     let out = dir.join("result");
-    let (r, stdout) = frenet(&["run", &f.display().to_string(), "--out", &out.display().to_string(), "--no-plots"]);
+    let (r, stdout) = frenet(&[
+        "run",
+        &f.display().to_string(),
+        "--out",
+        &out.display().to_string(),
+        "--no-plots",
+    ]);
     assert_eq!(r.unwrap(), 3);
-    assert!(stdout.contains("diverged") || stdout.contains("torque-limit") || stdout.contains("non-finite"), "{stdout}");
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(
+        stdout.contains("diverged")
+            || stdout.contains("torque-limit")
+            || stdout.contains("non-finite"),
+        "{stdout}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_ne!(summary["termination"]["kind"], "completed");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -102,7 +189,15 @@ fn every_shipped_scenario_runs() {
         let p = entry.unwrap().path();
         if p.extension().is_some_and(|e| e == "toml") {
             let out = dir.join(p.file_stem().unwrap());
-            let (r, stdout) = frenet(&["run", &p.display().to_string(), "--out", &out.display().to_string(), "--duration", "2", "--no-plots"]);
+            let (r, stdout) = frenet(&[
+                "run",
+                &p.display().to_string(),
+                "--out",
+                &out.display().to_string(),
+                "--duration",
+                "2",
+                "--no-plots",
+            ]);
             assert_eq!(r.unwrap(), 0, "{}: {stdout}", p.display());
             count += 1;
         }

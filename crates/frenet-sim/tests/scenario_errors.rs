@@ -6,14 +6,20 @@ use frenet_sim::scenario::PAPER_HELIX_TOML;
 fn refuse(edit: &[(&str, &str)]) -> String {
     let mut text = PAPER_HELIX_TOML.to_string();
     for (from, to) in edit {
-        assert!(text.contains(from), "test bug: {from:?} not in the scenario");
+        assert!(
+            text.contains(from),
+            "test bug: {from:?} not in the scenario"
+        );
         text = text.replacen(from, to, 1);
     }
     match Scenario::from_toml(&text, "bad.toml", "bad", None) {
         Ok(_) => panic!("accepted a bad scenario: {edit:?}"),
         Err(e) => {
             let msg = e.to_string();
-            assert!(msg.starts_with("bad.toml: "), "the message names the file: {msg}");
+            assert!(
+                msg.starts_with("bad.toml: "),
+                "the message names the file: {msg}"
+            );
             msg
         }
     }
@@ -36,54 +42,135 @@ fn the_paper_scenario_is_accepted() {
 #[test]
 fn unknown_keys_are_refused() {
     assert_names(&refuse(&[("name = ", "colour = 3\nname = ")]), &["colour"]);
-    assert_names(&refuse(&[("k0 = 1.0", "k0 = 1.0\nkp = 5.0")]), &["controller.dynamic", "kp"]);
-    assert_names(&refuse(&[("duration = 30.0", "duration = 30.0\ntime_step = 0.1")]), &["simulation", "time_step"]);
-    assert_names(&refuse(&[("\na = 0.5", "\na = 0.5\nradius_m = 1")]), &["path", "radius_m"]);
+    assert_names(
+        &refuse(&[("k0 = 1.0", "k0 = 1.0\nkp = 5.0")]),
+        &["controller.dynamic", "kp"],
+    );
+    assert_names(
+        &refuse(&[("duration = 30.0", "duration = 30.0\ntime_step = 0.1")]),
+        &["simulation", "time_step"],
+    );
+    assert_names(
+        &refuse(&[("\na = 0.5", "\na = 0.5\nradius_m = 1")]),
+        &["path", "radius_m"],
+    );
 }
 
 #[test]
 fn wrong_lengths_are_refused() {
-    let msg = refuse(&[("-1.34, 87.65, -3.02, 108.60, -1.54, -106.32, -87.16", "-1.34, 87.65, -3.02, 108.60, -1.54, -106.32")]);
+    let msg = refuse(&[(
+        "-1.34, 87.65, -3.02, 108.60, -1.54, -106.32, -87.16",
+        "-1.34, 87.65, -3.02, 108.60, -1.54, -106.32",
+    )]);
     assert_names(&msg, &["robot.q0_deg", "7", "6"]);
-    assert_names(&refuse(&[("k_p = 5.0", "k_p = [5, 5, 5]")]), &["controller.dynamic.k_p", "7"]);
-    assert_names(&refuse(&[("k_k = 50.0", "k_k = [50, 50]")]), &["controller.kinematic.k_k", "3"]);
-    assert_names(&refuse(&[("q0_deg", "armature = [0.1, 0.1]\nq0_deg")]), &["robot.armature", "7"]);
+    assert_names(
+        &refuse(&[("k_p = 5.0", "k_p = [5, 5, 5]")]),
+        &["controller.dynamic.k_p", "7"],
+    );
+    assert_names(
+        &refuse(&[("k_k = 50.0", "k_k = [50, 50]")]),
+        &["controller.kinematic.k_k", "3"],
+    );
+    assert_names(
+        &refuse(&[("q0_deg", "armature = [0.1, 0.1]\nq0_deg")]),
+        &["robot.armature", "7"],
+    );
 }
 
 #[test]
 fn non_positive_gains_are_refused_with_their_index() {
-    assert_names(&refuse(&[("k_p = 5.0", "k_p = [5, 5, 5, -1, 5, 5, 5]")]), &["controller.dynamic.k_p[3]", "positive"]);
-    assert_names(&refuse(&[("k_d = 5.0", "k_d = 0")]), &["controller.dynamic.k_d", "positive"]);
-    assert_names(&refuse(&[("lambda = 0.1", "lambda = 0.0")]), &["controller.dynamic.lambda"]);
-    assert_names(&refuse(&[("k0 = 1.0", "k0 = -1.0")]), &["controller.dynamic.k0"]);
-    assert_names(&refuse(&[("k_k = 50.0", "k_k = [50, 0, 50]")]), &["controller.kinematic.k_k[1]"]);
-    assert_names(&refuse(&[("duration = 30.0", "duration = -3")]), &["simulation.duration"]);
-    assert_names(&refuse(&[("step = 0.001", "step = 0")]), &["simulation.step"]);
-    assert_names(&refuse(&[("every = 0.001", "every = 0")]), &["output.every"]);
+    assert_names(
+        &refuse(&[("k_p = 5.0", "k_p = [5, 5, 5, -1, 5, 5, 5]")]),
+        &["controller.dynamic.k_p[3]", "positive"],
+    );
+    assert_names(
+        &refuse(&[("k_d = 5.0", "k_d = 0")]),
+        &["controller.dynamic.k_d", "positive"],
+    );
+    assert_names(
+        &refuse(&[("lambda = 0.1", "lambda = 0.0")]),
+        &["controller.dynamic.lambda"],
+    );
+    assert_names(
+        &refuse(&[("k0 = 1.0", "k0 = -1.0")]),
+        &["controller.dynamic.k0"],
+    );
+    assert_names(
+        &refuse(&[("k_k = 50.0", "k_k = [50, 0, 50]")]),
+        &["controller.kinematic.k_k[1]"],
+    );
+    assert_names(
+        &refuse(&[("duration = 30.0", "duration = -3")]),
+        &["simulation.duration"],
+    );
+    assert_names(
+        &refuse(&[("step = 0.001", "step = 0")]),
+        &["simulation.step"],
+    );
+    assert_names(
+        &refuse(&[("every = 0.001", "every = 0")]),
+        &["output.every"],
+    );
 }
 
 #[test]
 fn non_finite_numbers_are_refused() {
-    assert_names(&refuse(&[("k0 = 1.0", "k0 = nan")]), &["controller.dynamic.k0"]);
-    assert_names(&refuse(&[("lambda = 0.1", "lambda = inf")]), &["controller.dynamic.lambda"]);
-    assert_names(&refuse(&[("q0_deg = [-1.34", "q0_deg = [nan")]), &["robot.q0_deg[0]", "finite"]);
-    assert_names(&refuse(&[("k_d = 5.0", "k_d = [5, 5, 5, 5, 5, inf, 5]")]), &["controller.dynamic.k_d[5]"]);
+    assert_names(
+        &refuse(&[("k0 = 1.0", "k0 = nan")]),
+        &["controller.dynamic.k0"],
+    );
+    assert_names(
+        &refuse(&[("lambda = 0.1", "lambda = inf")]),
+        &["controller.dynamic.lambda"],
+    );
+    assert_names(
+        &refuse(&[("q0_deg = [-1.34", "q0_deg = [nan")]),
+        &["robot.q0_deg[0]", "finite"],
+    );
+    assert_names(
+        &refuse(&[("k_d = 5.0", "k_d = [5, 5, 5, 5, 5, inf, 5]")]),
+        &["controller.dynamic.k_d[5]"],
+    );
 }
 
 #[test]
 fn wrong_types_and_names_are_refused() {
-    assert_names(&refuse(&[("k_d = 5.0", "k_d = \"five\"")]), &["controller.dynamic.k_d"]);
-    assert_names(&refuse(&[("\"kinova-gen3\"", "\"kinova-gen4\"")]), &["robot.model", "kinova-gen3"]);
-    assert_names(&refuse(&[("type = \"lambda-tracking\"", "type = \"pd\"")]), &["controller.dynamic.type", "lambda-tracking"]);
-    assert_names(&refuse(&[("\"semi-implicit\"", "\"euler\"")]), &["simulation.integrator", "radau5"]);
-    assert_names(&refuse(&[("[robot]", "[robot]\nurdf = \"x.urdf\"")]), &["robot", "not both"]);
-    assert_names(&refuse(&[("every = 0.001", "every = 0.0015")]), &["output.every", "multiple"]);
-    assert_names(&refuse(&[("duration = 30.0", "duration = 30.0\nrtol = 1e-6")]), &["simulation.rtol"]);
+    assert_names(
+        &refuse(&[("k_d = 5.0", "k_d = \"five\"")]),
+        &["controller.dynamic.k_d"],
+    );
+    assert_names(
+        &refuse(&[("\"kinova-gen3\"", "\"kinova-gen4\"")]),
+        &["robot.model", "kinova-gen3"],
+    );
+    assert_names(
+        &refuse(&[("type = \"lambda-tracking\"", "type = \"pd\"")]),
+        &["controller.dynamic.type", "lambda-tracking"],
+    );
+    assert_names(
+        &refuse(&[("\"semi-implicit\"", "\"euler\"")]),
+        &["simulation.integrator", "radau5"],
+    );
+    assert_names(
+        &refuse(&[("[robot]", "[robot]\nurdf = \"x.urdf\"")]),
+        &["robot", "not both"],
+    );
+    assert_names(
+        &refuse(&[("every = 0.001", "every = 0.0015")]),
+        &["output.every", "multiple"],
+    );
+    assert_names(
+        &refuse(&[("duration = 30.0", "duration = 30.0\nrtol = 1e-6")]),
+        &["simulation.rtol"],
+    );
     assert_names(&refuse(&[("[simulation]", "[simulation\n")]), &["(syntax)"]);
 }
 
 #[test]
 fn bad_paths_are_refused_with_the_path_field() {
     assert_names(&refuse(&[("\na = 0.5", "\na = -0.5")]), &["path", "a"]);
-    assert_names(&refuse(&[("s_dot = 0.25", "s_dot = -1")]), &["path", "s_dot"]);
+    assert_names(
+        &refuse(&[("s_dot = 0.25", "s_dot = -1")]),
+        &["path", "s_dot"],
+    );
 }

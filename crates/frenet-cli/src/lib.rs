@@ -24,6 +24,8 @@ pub struct Cli {
 pub enum Command {
     /// Simulate a scenario (default: the paper's case study) and write its results.
     Run(cmd::run::RunArgs),
+    /// Time the controller tick, the closed-loop step and whole runs on this machine.
+    Bench(cmd::bench::BenchArgs),
     /// Inspect and sample paths (`[path]` tables of scenario or path files).
     #[command(subcommand)]
     Path(cmd::path::PathCmd),
@@ -60,6 +62,7 @@ where
 pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> anyhow::Result<u8> {
     match cli.command {
         Command::Run(a) => cmd::run::run(a, out),
+        Command::Bench(a) => cmd::bench::run(a, out),
         Command::Path(c) => cmd::path::run(c, out),
         Command::Model(c) => cmd::model::run(c, out),
     }

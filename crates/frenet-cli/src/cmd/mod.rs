@@ -1,4 +1,5 @@
 //! One module per subcommand.
+pub mod bench;
 pub mod model;
 pub mod path;
 pub mod run;

@@ -51,11 +51,20 @@ where
     let mut stdout = std::io::stdout().lock();
     match run(cli, &mut stdout) {
         Ok(code) => ExitCode::from(code),
+        // A closed pipe (`frenet … | head`) is the reader's choice, not an error.
+        Err(e) if is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(1)
         }
     }
+}
+
+fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }
 
 /// Runs a parsed command, writing its normal output to `out`. Returns the exit code.

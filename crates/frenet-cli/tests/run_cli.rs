@@ -70,7 +70,7 @@ fn run_writes_every_output_and_refuses_to_overwrite() {
         header.ends_with("p_x,p_y,p_z,r_x,r_y,r_z,sigma_min"),
         "{header}"
     );
-    assert_eq!(header.split(',').count(), 16 + 6 * 7);
+    assert_eq!(header.split(',').count(), 16 + 7 * 7);
     assert_eq!(csv.lines().count(), 1 + 1501);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

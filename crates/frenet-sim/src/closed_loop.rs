@@ -13,6 +13,7 @@ use frenet_path::{Frame, Path};
 use frenet_robot::{Data, FrameId, Model};
 use nalgebra::{DMatrix, DVector};
 
+use crate::effects::{Friction, Saturation};
 use crate::integrators::OdeSystem;
 use crate::scenario::Scenario;
 
@@ -47,8 +48,20 @@ impl Layout {
 #[derive(Clone, Debug)]
 pub struct ClosedLoop {
     pub layout: Layout,
+    /// The controller's nominal model: p = k(q) and J_v.
     pub model: Model,
     pub data: Data,
+    /// The plant's model: the dynamics (the nominal model unless the scenario's `[plant]` differs).
+    pub plant_model: Model,
+    pub plant_data: Data,
+    /// Plant friction, if any.
+    pub friction: Option<Friction>,
+    /// Actuator saturation, if any.
+    pub saturation: Option<Saturation>,
+    /// The torque actually applied to the plant at the last evaluation [N·m].
+    pub u_applied: DVector<f64>,
+    /// Joints saturated at the last evaluation (bit i = joint i + 1).
+    pub saturated: u64,
     pub path: Arc<Path>,
     pub cascade: Cascade,
     pub tip: FrameId,
@@ -64,8 +77,6 @@ pub struct ClosedLoop {
     e_q: VecN,
     a: DMatrix<f64>,
     b: DVector<f64>,
-    /// Torque held by a sampled controller [N·m].
-    pub u_held: DVector<f64>,
 }
 
 impl ClosedLoop {
@@ -103,6 +114,12 @@ impl ClosedLoop {
         ClosedLoop {
             layout: Layout { n },
             data: model.new_data(),
+            plant_data: built.plant_model.new_data(),
+            plant_model: built.plant_model.clone(),
+            friction: scenario.plant.friction.clone().filter(Friction::is_active),
+            saturation: scenario.plant.saturation.clone(),
+            u_applied: DVector::zeros(n),
+            saturated: 0,
             tip: model.tip(),
             model,
             path,
@@ -115,7 +132,6 @@ impl ClosedLoop {
             e_q: VecN::zeros(n),
             a: DMatrix::zeros(n, n),
             b: DVector::zeros(n),
-            u_held: DVector::zeros(n),
         }
     }
 
@@ -170,26 +186,47 @@ impl ClosedLoop {
     /// (M + h·K·K_d)·q̇ₖ₊₁ = M·q̇ₖ + h(−n(q,q̇) + K·K_d·q̇_ref − K·K_p·e_q),
     /// then qₖ₊₁ = qₖ + h·q̇ₖ₊₁, e_q,ₖ₊₁ = e_q,ₖ + h(q̇ₖ₊₁ − q̇_ref), Kₖ₊₁ = Kₖ + h·K̇ₖ,
     /// sₖ₊₁ = sₖ + h·ṡ(tₖ + h/2). First order; stable for any h on the velocity loop.
+    /// Friction is linearized about q̇ₖ and taken implicitly too; a joint whose torque is
+    /// saturated at tₖ gets the clamped torque explicitly. M and n come from the plant model.
     /// Expects [`ClosedLoop::control`] to have been called at (t, x). Returns false when the
     /// mass matrix is not positive definite (a broken state). Allocation-free.
     pub fn semi_implicit_step(&mut self, t: f64, x: &mut [f64], h: f64) -> bool {
         let l = self.layout;
         let n = l.n;
         let k = x[l.k()];
-        frenet_robot::crba(&self.model, &mut self.data, &x[l.q()]);
-        self.a.copy_from(&self.data.m);
-        let nle =
-            frenet_robot::nonlinear_effects(&self.model, &mut self.data, &x[l.q()], &x[l.q_dot()]);
+        self.apply_actuators();
+        frenet_robot::crba(&self.plant_model, &mut self.plant_data, &x[l.q()]);
+        self.a.copy_from(&self.plant_data.m);
+        let nle = frenet_robot::nonlinear_effects(
+            &self.plant_model,
+            &mut self.plant_data,
+            &x[l.q()],
+            &x[l.q_dot()],
+        );
         let kd = &self.cascade.dynamic.k_d;
         let kp = &self.cascade.dynamic.k_p;
         for i in 0..n {
+            let q_dot = x[n + i];
             let mut mq = 0.0;
             for j in 0..n {
                 mq += self.a[(i, j)] * x[n + j];
             }
-            self.b[i] =
-                mq + h * (-nle[i] + k * kd[i] * self.out.q_dot_ref[i] - k * kp[i] * x[2 * n + i]);
-            self.a[(i, i)] += h * k * kd[i];
+            let (mut rhs, mut diag) = if self.saturated & (1 << i.min(63)) != 0 {
+                (self.u_applied[i], 0.0)
+            } else {
+                (
+                    k * kd[i] * self.out.q_dot_ref[i] - k * kp[i] * x[2 * n + i],
+                    k * kd[i],
+                )
+            };
+            if let Some(fr) = &self.friction {
+                // τ_f(q̇ₖ₊₁) ≈ τ_f(q̇ₖ) + τ_f′(q̇ₖ)(q̇ₖ₊₁ − q̇ₖ).
+                let slope = fr.slope(i, q_dot);
+                rhs += -fr.torque(i, q_dot) + slope * q_dot;
+                diag += slope;
+            }
+            self.b[i] = mq + h * (-nle[i] + rhs);
+            self.a[(i, i)] += h * diag;
         }
         if frenet_robot::linalg::cholesky_in_place(&mut self.a).is_err() {
             return false;
@@ -206,12 +243,36 @@ impl ClosedLoop {
         true
     }
 
-    /// q̈ = M⁻¹(u − C q̇ − g) for the given u, eq. (8), into `self.data.q_ddot`.
-    fn forward_dynamics(&mut self, q: &[f64], q_dot: &[f64], u: &DVector<f64>) {
-        frenet_robot::aba(&self.model, &mut self.data, q, q_dot, u.as_slice());
+    /// u_applied = saturate(u) from the last controller evaluation, and the saturation mask.
+    pub fn apply_actuators(&mut self) {
+        self.u_applied.copy_from(&self.out.u);
+        self.saturated = match &self.saturation {
+            Some(s) => s.apply(self.u_applied.as_mut_slice()),
+            None => 0,
+        };
     }
 
-    /// The plant alone with the held torque `u_held`: (q, q̇)′ = (q̇, q̈). For sampled control.
+    /// q̈ = M⁻¹(u − τ_f(q̇) − C q̇ − g) for the applied torque `u_applied`, eq. (8) plus
+    /// friction, on the plant model, into `self.plant_data.q_ddot`.
+    fn forward_dynamics(&mut self, q: &[f64], q_dot: &[f64]) {
+        if let Some(fr) = &self.friction {
+            for i in 0..q_dot.len() {
+                self.b[i] = self.u_applied[i] - fr.torque(i, q_dot[i]);
+            }
+        } else {
+            self.b.copy_from(&self.u_applied);
+        }
+        frenet_robot::aba(
+            &self.plant_model,
+            &mut self.plant_data,
+            q,
+            q_dot,
+            self.b.as_slice(),
+        );
+    }
+
+    /// The plant alone driven by the held torque `u_applied`: (q, q̇)′ = (q̇, q̈). For sampled
+    /// control.
     pub fn plant(&mut self) -> HeldPlant<'_> {
         HeldPlant { cl: self }
     }
@@ -226,11 +287,10 @@ impl OdeSystem for ClosedLoop {
     fn rhs(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
         let l = self.layout;
         self.control(t, x);
-        let u = std::mem::take(&mut self.out.u);
-        self.forward_dynamics(&x[l.q()], &x[l.q_dot()], &u);
-        self.out.u = u;
+        self.apply_actuators();
+        self.forward_dynamics(&x[l.q()], &x[l.q_dot()]);
         dx[l.q()].copy_from_slice(&x[l.q_dot()]);
-        dx[l.q_dot()].copy_from_slice(self.data.q_ddot.as_slice());
+        dx[l.q_dot()].copy_from_slice(self.plant_data.q_ddot.as_slice());
         dx[l.e_q()].copy_from_slice(self.out.e_q_dot.as_slice());
         dx[l.k()] = self.out.k_dot;
         dx[l.s()] = self.s_dot;
@@ -249,10 +309,8 @@ impl OdeSystem for HeldPlant<'_> {
 
     fn rhs(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) {
         let n = self.cl.layout.n;
-        let u = std::mem::take(&mut self.cl.u_held);
-        self.cl.forward_dynamics(&x[..n], &x[n..], &u);
-        self.cl.u_held = u;
+        self.cl.forward_dynamics(&x[..n], &x[n..]);
         dx[..n].copy_from_slice(&x[n..]);
-        dx[n..].copy_from_slice(self.cl.data.q_ddot.as_slice());
+        dx[n..].copy_from_slice(self.cl.plant_data.q_ddot.as_slice());
     }
 }

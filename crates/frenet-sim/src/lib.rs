@@ -2,6 +2,7 @@
 //! closed loop as an ODE, stiff-aware integrators, terminations, metrics.
 
 pub mod closed_loop;
+pub mod effects;
 pub mod integrators;
 pub mod metrics;
 pub mod output;

@@ -77,6 +77,10 @@ pub struct Metrics {
     pub joints: Vec<RangeMetrics>,
     pub sigma_min: f64,
     pub sigma_min_time: f64,
+    /// Time each joint's torque was saturated by `[plant] torque_limit` [s] (zeros without it).
+    pub saturated_time: Vec<f64>,
+    /// The saturation limits in force [N·m], if any.
+    pub saturation_limit: Option<Vec<f64>>,
 }
 
 impl Metrics {
@@ -130,6 +134,8 @@ impl Metrics {
                 .collect(),
             sigma_min: f64::INFINITY,
             sigma_min_time: 0.0,
+            saturated_time: vec![0.0; n],
+            saturation_limit: None,
         }
     }
 

@@ -18,6 +18,7 @@ pub fn columns(n: usize) -> Vec<String> {
             .iter()
             .map(|s| s.to_string()),
     );
+    c.extend((1..=n).map(|i| format!("u_applied{i}")));
     c
 }
 
@@ -33,7 +34,7 @@ pub struct Recorder {
 impl Recorder {
     /// A recorder for `rows` expected rows (reserved up front so recording does not allocate).
     pub fn new(n: usize, rows: usize, enabled: bool) -> Self {
-        let width = 16 + 6 * n;
+        let width = 16 + 7 * n;
         let data = if enabled {
             Vec::with_capacity(width * (rows + 2))
         } else {

@@ -5,6 +5,7 @@ use std::time::Instant;
 use serde::Serialize;
 
 use crate::closed_loop::ClosedLoop;
+use crate::effects::{DelayLine, Sensors};
 use crate::integrators::radau5::{Radau5, Radau5Failure, Radau5Stats};
 use crate::integrators::rk4::Rk4;
 use crate::metrics::Metrics;
@@ -66,6 +67,7 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
         s_end: cl.path.domain().s_end,
         samples: 0,
     };
+    run.metrics.saturation_limit = cl.saturation.as_ref().map(|s| s.limit.clone());
     let mut x = cl.initial_state(scenario);
     let start = Instant::now();
     let mut steps = 0_u64;
@@ -85,6 +87,10 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
             loop {
                 let t = k as f64 * step;
                 cl.control(t, &x);
+                cl.apply_actuators();
+                if k < total {
+                    run.saturated_time(&cl, step);
+                }
                 if k.is_multiple_of(per_sample) {
                     run.sample(t, &x, &cl);
                     if (run.samples as usize).is_multiple_of(progress_every) {
@@ -134,6 +140,10 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
                         radau.dense(ts, &mut xs);
                     }
                     cl.control(ts, &xs);
+                    cl.apply_actuators();
+                    if next < n_samples {
+                        run.saturated_time(&cl, scenario.every);
+                    }
                     run.sample(ts, &xs, &cl);
                     if next.is_multiple_of(progress_every) {
                         progress(ts);
@@ -181,12 +191,42 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
             let mut plant_x = vec![0.0; 2 * n];
             let mut rk4 = Rk4::new(2 * n);
             let h = period / substeps as f64;
+            let mut sensors = scenario.sensors.as_ref().map(|s| {
+                Sensors::new(
+                    n,
+                    s.encoder_resolution.clone(),
+                    s.noise_q,
+                    s.noise_q_dot,
+                    s.velocity,
+                    s.seed,
+                )
+            });
+            let mut delay = DelayLine::new(scenario.delay_periods, n);
+            // What the controller sees: the state with q (and q̇) as measured.
+            let mut x_meas = x.clone();
+            let mut q_dot_meas = vec![0.0; n];
+            let mut delayed = vec![0.0; n];
             let mut k = 0_u64;
             loop {
                 let t = k as f64 * period;
                 // Sample the plant, evaluate the law, hold u over the period (zero-order hold).
-                cl.control(t, &x);
-                cl.u_held.copy_from(&cl.out.u);
+                x_meas.copy_from_slice(&x);
+                match sensors.as_mut() {
+                    Some(sn) => {
+                        let (q, rest) = x_meas.split_at_mut(n);
+                        sn.measure(&x[l.q()], &x[l.q_dot()], period, q, &mut q_dot_meas);
+                        rest[..n].copy_from_slice(&q_dot_meas);
+                    }
+                    None => q_dot_meas.copy_from_slice(&x[l.q_dot()]),
+                }
+                cl.control_with(t, &x_meas, &q_dot_meas);
+                delay.push(cl.out.u.as_slice(), &mut delayed);
+                cl.u_applied.as_mut_slice().copy_from_slice(&delayed);
+                cl.saturated = match &cl.saturation {
+                    Some(sat) => sat.apply(cl.u_applied.as_mut_slice()),
+                    None => 0,
+                };
+                run.saturated_time(&cl, period);
                 if k.is_multiple_of(per_sample) {
                     run.sample(t, &x, &cl);
                     if (run.samples as usize).is_multiple_of(progress_every) {
@@ -248,6 +288,17 @@ struct Runner<'a> {
 }
 
 impl Runner<'_> {
+    /// Adds `dt` to the saturated time of every joint saturated at the last evaluation.
+    fn saturated_time(&mut self, cl: &ClosedLoop, dt: f64) {
+        if cl.saturated != 0 {
+            for (i, t) in self.metrics.saturated_time.iter_mut().enumerate() {
+                if cl.saturated & (1 << i.min(63)) != 0 {
+                    *t += dt;
+                }
+            }
+        }
+    }
+
     /// Records the controller evaluation `cl.out` at (t, x).
     fn sample(&mut self, t: f64, x: &[f64], cl: &ClosedLoop) {
         let l = cl.layout;
@@ -286,7 +337,8 @@ impl Runner<'_> {
                 .chain(x[l.e_q()].iter().copied())
                 .chain([o.e_norm, x[l.k()]])
                 .chain(o.u.iter().copied())
-                .chain(tail),
+                .chain(tail)
+                .chain(cl.u_applied.iter().copied()),
         );
     }
 

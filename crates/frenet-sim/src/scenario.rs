@@ -22,6 +22,12 @@ pub struct ScenarioFile {
     pub robot: RobotSection,
     pub path: frenet_path::PathSpec,
     pub controller: ControllerSection,
+    /// The true arm, when it differs from the controller's nominal model (effects of the real loop).
+    #[serde(default)]
+    pub plant: PlantSection,
+    /// Sensor models (sampled control only).
+    #[serde(default)]
+    pub sensors: SensorsSection,
     #[serde(default)]
     pub simulation: SimulationSection,
     #[serde(default)]
@@ -46,6 +52,45 @@ pub struct RobotSection {
     pub q0: Option<Vec<f64>>,
     /// Initial joint velocities [rad/s], 0 by default.
     pub q_dot0: Option<Vec<f64>>,
+}
+
+/// `[plant]`: the arm as it really is. Off by default: the plant is the nominal model.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PlantSection {
+    /// A built-in model for the plant only (e.g. `kinova-gen3-vision`).
+    pub model: Option<String>,
+    /// A URDF for the plant only, relative to the scenario file.
+    pub urdf: Option<PathBuf>,
+    pub tip: Option<String>,
+    /// Scale every link mass and inertia of the plant.
+    pub mass_scale: Option<f64>,
+    /// Viscous friction b [N·m·s/rad], number or list.
+    pub friction_viscous: Option<ScalarOrList>,
+    /// Coulomb friction F_c [N·m], number or list.
+    pub friction_coulomb: Option<ScalarOrList>,
+    /// Smoothing speed v_s of the Coulomb term [rad/s], default 0.01.
+    pub friction_v_s: Option<f64>,
+    /// `"none"` (default), `"continuous"` (39/9 N·m on the Gen3) or `"hard"` (105/52 N·m).
+    pub torque_limit: Option<String>,
+}
+
+/// `[sensors]`: what a sampled controller measures.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SensorsSection {
+    /// Encoder resolution [rad], number or list; 0 = ideal.
+    pub encoder_resolution: Option<ScalarOrList>,
+    /// Standard deviation of the noise on q [rad].
+    pub noise_q: Option<f64>,
+    /// Standard deviation of the noise on q̇ [rad/s] (measured velocity only).
+    pub noise_q_dot: Option<f64>,
+    /// Seed of the noise, default 1.
+    pub seed: Option<u64>,
+    /// `"measured"` (default) or `"filtered-difference"`.
+    pub velocity: Option<String>,
+    /// Cutoff of the velocity filter [Hz], default 100.
+    pub velocity_cutoff_hz: Option<f64>,
 }
 
 /// `[controller]`.
@@ -128,6 +173,8 @@ pub struct SimulationSection {
     pub control_rate: Option<f64>,
     /// Plant RK4 substeps per control period for `control = "sampled"`, default 10.
     pub substeps: Option<u32>,
+    /// Command delay in control periods (sampled control only), default 0.
+    pub delay_periods: Option<u32>,
     /// When the run leaves the model's validity.
     #[serde(default)]
     pub limits: LimitsSection,
@@ -232,15 +279,44 @@ pub struct Scenario {
     pub limits: Limits,
     pub every: f64,
     pub plots: bool,
+    /// The plant, as resolved.
+    pub plant: PlantResolved,
+    /// Sensor models (sampled control only).
+    pub sensors: Option<SensorsResolved>,
+    /// Command delay [control periods].
+    pub delay_periods: usize,
     /// Built objects (not serialized).
     #[serde(skip)]
     pub built: Option<Built>,
 }
 
+/// The plant as resolved.
+#[derive(Clone, Debug, Serialize)]
+pub struct PlantResolved {
+    /// `"nominal"` or the plant's model name / URDF path.
+    pub robot: String,
+    pub mass_scale: f64,
+    pub friction: Option<crate::effects::Friction>,
+    pub saturation: Option<crate::effects::Saturation>,
+}
+
+/// Sensors as resolved.
+#[derive(Clone, Debug, Serialize)]
+pub struct SensorsResolved {
+    pub encoder_resolution: Vec<f64>,
+    pub noise_q: f64,
+    pub noise_q_dot: f64,
+    pub seed: u64,
+    pub velocity: crate::effects::VelocitySource,
+}
+
 /// The model and path a scenario builds.
 #[derive(Clone, Debug)]
 pub struct Built {
+    /// The controller's nominal model (kinematics).
     pub model: frenet_robot::Model,
+    /// The plant's model (dynamics): the nominal one unless `[plant]` says otherwise.
+    pub plant_model: frenet_robot::Model,
     pub path: std::sync::Arc<frenet_path::Path>,
 }
 
@@ -613,6 +689,191 @@ fn resolve_inner(
             format!("the sample period {every} s is longer than the duration {duration} s"),
         ));
     }
+    // [plant]
+    let pl = &raw.plant;
+    let (mut plant_model, plant_robot) = match (&pl.model, &pl.urdf) {
+        (Some(_), Some(_)) => {
+            return Err(f("plant", "give either `model` or `urdf`, not both".into()));
+        }
+        (None, None) => {
+            if pl.tip.is_some() {
+                return Err(f("plant.tip", "only used with `plant.urdf`".into()));
+            }
+            (model.clone(), "nominal".to_string())
+        }
+        (Some(name), None) => (
+            frenet_robot::Model::builtin(name).map_err(|e| f("plant.model", e.to_string()))?,
+            name.clone(),
+        ),
+        (None, Some(urdf)) => {
+            let full = match base_dir {
+                Some(d) if urdf.is_relative() => d.join(urdf),
+                _ => urdf.clone(),
+            };
+            let m = frenet_robot::Model::from_urdf_file(&full, pl.tip.as_deref())
+                .map_err(|e| f("plant.urdf", e.to_string()))?;
+            (m, full.display().to_string())
+        }
+    };
+    if plant_model.nq() != n {
+        return Err(f(
+            if pl.model.is_some() {
+                "plant.model"
+            } else {
+                "plant.urdf"
+            },
+            format!(
+                "the plant has {} joints, the robot has {n}",
+                plant_model.nq()
+            ),
+        ));
+    }
+    plant_model
+        .set_armature(&armature)
+        .map_err(|e| f("robot.armature", e.to_string()))?;
+    let mass_scale = positive("plant.mass_scale", pl.mass_scale.unwrap_or(1.0))?;
+    if mass_scale != 1.0 {
+        plant_model
+            .scale_inertias(mass_scale)
+            .map_err(|e| f("plant.mass_scale", e.to_string()))?;
+    }
+    let friction = if pl.friction_viscous.is_some() || pl.friction_coulomb.is_some() {
+        let zero = ScalarOrList::Scalar(0.0);
+        Some(crate::effects::Friction {
+            viscous: list(
+                "plant.friction_viscous",
+                pl.friction_viscous.as_ref().unwrap_or(&zero),
+                n,
+                false,
+            )?,
+            coulomb: list(
+                "plant.friction_coulomb",
+                pl.friction_coulomb.as_ref().unwrap_or(&zero),
+                n,
+                false,
+            )?,
+            v_s: positive("plant.friction_v_s", pl.friction_v_s.unwrap_or(0.01))?,
+        })
+    } else {
+        if pl.friction_v_s.is_some() {
+            return Err(f(
+                "plant.friction_v_s",
+                "only used with `friction_coulomb` or `friction_viscous`".into(),
+            ));
+        }
+        None
+    };
+    let saturation = match pl.torque_limit.as_deref().unwrap_or("none") {
+        "none" => None,
+        kind @ ("continuous" | "hard") => {
+            let mut limit = Vec::with_capacity(n);
+            for (i, j) in plant_model.joints().iter().enumerate() {
+                let l = if kind == "hard" {
+                    j.effort_limit_hard
+                } else {
+                    j.effort_limit
+                };
+                match l {
+                    Some(l) if l > 0.0 => limit.push(l),
+                    _ => {
+                        return Err(f(
+                            "plant.torque_limit",
+                            format!(
+                                "joint {} ('{}') has no {kind} torque limit in its model",
+                                i + 1,
+                                j.name
+                            ),
+                        ));
+                    }
+                }
+            }
+            Some(crate::effects::Saturation {
+                limit,
+                kind: kind.to_string(),
+            })
+        }
+        other => {
+            return Err(f(
+                "plant.torque_limit",
+                format!("expected \"none\", \"continuous\" or \"hard\", found \"{other}\""),
+            ));
+        }
+    };
+    // [sensors] and the delay: a sampled controller only.
+    let se = &raw.sensors;
+    let sampled = matches!(control, ControlMode::Sampled { .. });
+    let sensors = if *se == SensorsSection::default() {
+        None
+    } else {
+        if !sampled {
+            return Err(f(
+                "sensors",
+                "sensor models need `simulation.control = \"sampled\"`".into(),
+            ));
+        }
+        let nonneg = |field: &str, x: Option<f64>| -> Result<f64, Field> {
+            let x = x.unwrap_or(0.0);
+            if x.is_finite() && x >= 0.0 {
+                Ok(x)
+            } else {
+                Err((
+                    field.to_string(),
+                    format!("expected a non-negative finite number, found {x}"),
+                ))
+            }
+        };
+        let velocity = match se.velocity.as_deref().unwrap_or("measured") {
+            "measured" => {
+                if se.velocity_cutoff_hz.is_some() {
+                    return Err(f(
+                        "sensors.velocity_cutoff_hz",
+                        "only used with `velocity = \"filtered-difference\"`".into(),
+                    ));
+                }
+                crate::effects::VelocitySource::Measured
+            }
+            "filtered-difference" => {
+                if se.noise_q_dot.is_some() {
+                    return Err(f("sensors.noise_q_dot", "q̇ is estimated from q with `filtered-difference`: put the noise on `noise_q`".into()));
+                }
+                crate::effects::VelocitySource::FilteredDifference {
+                    cutoff_hz: positive(
+                        "sensors.velocity_cutoff_hz",
+                        se.velocity_cutoff_hz.unwrap_or(100.0),
+                    )?,
+                }
+            }
+            other => {
+                return Err(f(
+                    "sensors.velocity",
+                    format!("expected \"measured\" or \"filtered-difference\", found \"{other}\""),
+                ));
+            }
+        };
+        Some(SensorsResolved {
+            encoder_resolution: match &se.encoder_resolution {
+                Some(r) => list("sensors.encoder_resolution", r, n, false)?,
+                None => vec![0.0; n],
+            },
+            noise_q: nonneg("sensors.noise_q", se.noise_q)?,
+            noise_q_dot: nonneg("sensors.noise_q_dot", se.noise_q_dot)?,
+            seed: se.seed.unwrap_or(1),
+            velocity,
+        })
+    };
+    let delay_periods = sim.delay_periods.unwrap_or(0) as usize;
+    if delay_periods > 0 && !sampled {
+        return Err(f(
+            "simulation.delay_periods",
+            "a command delay needs `simulation.control = \"sampled\"`".into(),
+        ));
+    }
+    if delay_periods > 1000 {
+        return Err(f(
+            "simulation.delay_periods",
+            format!("expected at most 1000 periods, found {delay_periods}"),
+        ));
+    }
     // Samples fall on steps (or control periods) so that recorded values are computed, not interpolated.
     let base = match (control, integrator) {
         (ControlMode::Sampled { rate, .. }, _) => Some(("simulation.control_rate", 1.0 / rate)),
@@ -658,12 +919,21 @@ fn resolve_inner(
         limits,
         every,
         plots: raw.output.plots.unwrap_or(true),
+        plant: PlantResolved {
+            robot: plant_robot,
+            mass_scale,
+            friction,
+            saturation,
+        },
+        sensors,
+        delay_periods,
         built: None,
     };
     Ok((
         scenario,
         Built {
             model,
+            plant_model,
             path: std::sync::Arc::new(path),
         },
     ))

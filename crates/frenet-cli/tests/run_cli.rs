@@ -67,9 +67,10 @@ fn run_writes_every_output_and_refuses_to_overwrite() {
         "{header}"
     );
     assert!(
-        header.ends_with("p_x,p_y,p_z,r_x,r_y,r_z,sigma_min"),
+        header.contains(",p_x,p_y,p_z,r_x,r_y,r_z,sigma_min,u_applied1,"),
         "{header}"
     );
+    assert!(header.ends_with(",u_applied7"), "{header}");
     assert_eq!(header.split(',').count(), 16 + 7 * 7);
     assert_eq!(csv.lines().count(), 1 + 1501);
     let summary: serde_json::Value =

@@ -5,8 +5,8 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use frenet_robot::testing::SplitMix64;
 use frenet_robot::{
-    Model, aba, coriolis_matrix, crba, forward_dynamics_crba, gravity, nonlinear_effects,
-    position_and_jacobian, rnea,
+    Model, aba, coriolis_matrix, crba, forward_dynamics_crba, gravity, mass_matrix_and_bias,
+    nonlinear_effects, position_and_jacobian, rnea,
 };
 
 fn gen3(c: &mut Criterion) {
@@ -52,6 +52,21 @@ fn gen3(c: &mut Criterion) {
         b.iter(|| {
             crba(&model, &mut data, black_box(&q));
             black_box(data.m[(0, 0)])
+        })
+    });
+    g.bench_function("mass_matrix_and_bias (own kinematics)", |b| {
+        b.iter(|| {
+            // A fresh q each call would be fairer but costs; invalidate instead.
+            data.invalidate_kinematics();
+            mass_matrix_and_bias(&model, &mut data, black_box(&q), black_box(&v));
+            black_box(data.m[(0, 0)] + data.nle[0])
+        })
+    });
+    g.bench_function("step: position_and_jacobian + mass_matrix_and_bias", |b| {
+        b.iter(|| {
+            let p = position_and_jacobian(&model, &mut data, black_box(&q), tip);
+            mass_matrix_and_bias(&model, &mut data, black_box(&q), black_box(&v));
+            black_box((p, data.m[(0, 0)] + data.nle[0]))
         })
     });
     g.bench_function("aba", |b| {

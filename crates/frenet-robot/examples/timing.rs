@@ -7,7 +7,8 @@ use std::time::Instant;
 
 use frenet_robot::testing::SplitMix64;
 use frenet_robot::{
-    Data, Model, aba, coriolis_matrix, crba, forward_dynamics_crba, position_and_jacobian, rnea,
+    Data, Model, aba, coriolis_matrix, crba, forward_dynamics_crba, mass_matrix_and_bias,
+    nonlinear_effects, position_and_jacobian, rnea,
 };
 
 fn time(name: &str, model: &Model, data: &mut Data, mut f: impl FnMut(&Model, &mut Data)) {
@@ -44,6 +45,19 @@ fn main() {
     });
     time("crba", &model, &mut data, |m, d| {
         black_box(crba(m, d, black_box(&q))[(0, 0)]);
+    });
+    time("nonlinear_effects", &model, &mut data, |m, d| {
+        black_box(nonlinear_effects(m, d, black_box(&q), black_box(&v))[0]);
+    });
+    time("mass_matrix_and_bias", &model, &mut data, |m, d| {
+        d.invalidate_kinematics();
+        mass_matrix_and_bias(m, d, black_box(&q), black_box(&v));
+        black_box(d.m[(0, 0)] + d.nle[0]);
+    });
+    time("p&J + mass_matrix_and_bias", &model, &mut data, |m, d| {
+        black_box(position_and_jacobian(m, d, black_box(&q), tip));
+        mass_matrix_and_bias(m, d, black_box(&q), black_box(&v));
+        black_box(d.m[(0, 0)] + d.nle[0]);
     });
     time("aba", &model, &mut data, |m, d| {
         black_box(aba(m, d, black_box(&q), black_box(&v), black_box(&tau))[0]);

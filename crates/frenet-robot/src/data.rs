@@ -61,6 +61,12 @@ pub struct Data {
     pub(crate) sd_w: Vec<Vector6<f64>>,
     pub(crate) ic6: Vec<Matrix6<f64>>,
     pub(crate) bc6: Vec<Matrix6<f64>>,
+    /// World-frame joint motion subspaces (fused mass matrix and bias).
+    pub(crate) s: Vec<Motion>,
+    /// The joint coordinates at which `body_rot` / `body_pos` were last filled by this crate,
+    /// valid if `fk_valid` (see [`Data::kinematics_at`]).
+    pub(crate) fk_q: Vec<f64>,
+    pub(crate) fk_valid: bool,
 }
 
 impl Data {
@@ -94,7 +100,36 @@ impl Data {
             sd_w: vec![Vector6::zeros(); n],
             ic6: vec![Matrix6::zeros(); n],
             bc6: vec![Matrix6::zeros(); n],
+            s: vec![Motion::default(); n],
+            fk_q: vec![0.0; n],
+            fk_valid: false,
         }
+    }
+
+    /// Whether `body_rot` / `body_pos` hold the forward kinematics at exactly (bitwise) `q`, as
+    /// left by the last [`crate::forward_kinematics`], [`crate::position_and_jacobian`],
+    /// [`crate::crba`] or [`crate::mass_matrix_and_bias`] call. Every function of this crate
+    /// that overwrites the placements keeps this up to date; code that writes `body_rot` or
+    /// `body_pos` itself must call [`Data::invalidate_kinematics`].
+    pub fn kinematics_at(&self, q: &[f64]) -> bool {
+        self.fk_valid
+            && q.len() == self.fk_q.len()
+            && q.iter()
+                .zip(&self.fk_q)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+    }
+
+    /// Forgets which q the placements `body_rot` / `body_pos` belong to (after writing them by
+    /// hand), so that [`crate::mass_matrix_and_bias`] recomputes them.
+    pub fn invalidate_kinematics(&mut self) {
+        self.fk_valid = false;
+    }
+
+    /// Records that the placements were just computed at `q`.
+    #[inline(always)]
+    pub(crate) fn stamp_kinematics(&mut self, q: &[f64]) {
+        self.fk_q.copy_from_slice(q);
+        self.fk_valid = true;
     }
 
     /// The number of joints this workspace was made for.

@@ -74,6 +74,7 @@ pub fn position_and_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: F
             }
         }
     }
+    data.stamp_kinematics(q);
     let p = frame_position(model, data, frame);
     fill_columns(model, data, frame, &p);
     p

@@ -65,6 +65,7 @@ pub(crate) fn update_world(model: &Model, data: &mut Data) {
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     update_local(model, data, q);
     update_world(model, data);
+    data.stamp_kinematics(q);
 }
 
 /// Origin of a frame in base coordinates [m], after [`forward_kinematics`]: p = k(q), eq. (5).

@@ -15,6 +15,7 @@
 //! | [`frame_jacobian`], [`position_and_jacobian`] | `jacobian.rs` | `data.jac` (6×n) |
 //! | [`rnea`], [`nonlinear_effects`], [`gravity`] | `rnea.rs` | `data.tau`, `data.nle`, `data.g` |
 //! | [`crba`] | `crba.rs` | `data.m` (both triangles) |
+//! | [`mass_matrix_and_bias`] | `mass_bias.rs` | `data.m` and `data.nle` in one pass |
 //! | [`coriolis_matrix`] | `coriolis.rs` | `data.c` |
 //! | [`aba`] | `aba.rs` | `data.q_ddot` |
 //! | [`forward_dynamics_crba`] | `forward_dynamics.rs` | `data.q_ddot` (via CRBA + Cholesky) |
@@ -35,6 +36,7 @@ pub mod forward_dynamics;
 pub mod jacobian;
 pub mod kinematics;
 pub mod linalg;
+pub mod mass_bias;
 pub mod math;
 pub mod model;
 pub mod rnea;
@@ -52,6 +54,7 @@ pub use error::{NotPositiveDefinite, RobotError};
 pub use forward_dynamics::forward_dynamics_crba;
 pub use jacobian::{frame_jacobian, position_and_jacobian};
 pub use kinematics::{forward_kinematics, frame_placement, frame_position, frame_rotation};
+pub use mass_bias::mass_matrix_and_bias;
 pub use math::{Iso3, Mat3, Vec3};
 pub use model::{ActuatorGroup, Frame, FrameId, JointInfo, JointKind, Model};
 pub use rnea::{gravity, nonlinear_effects, rnea};

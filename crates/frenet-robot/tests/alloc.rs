@@ -8,7 +8,8 @@ use frenet_robot::linalg::{cholesky_in_place, cholesky_solve_in_place};
 use frenet_robot::testing::random_chain;
 use frenet_robot::{
     Model, aba, coriolis_matrix, crba, forward_dynamics_crba, forward_kinematics, frame_jacobian,
-    gravity, kinetic_energy, nonlinear_effects, position_and_jacobian, potential_energy, rnea,
+    gravity, kinetic_energy, mass_matrix_and_bias, nonlinear_effects, position_and_jacobian,
+    potential_energy, rnea,
 };
 
 struct Counting;
@@ -61,6 +62,9 @@ fn algorithms_do_not_allocate() {
             nonlinear_effects(&model, &mut d, &q, &v);
             gravity(&model, &mut d, &q);
             crba(&model, &mut d, &q);
+            mass_matrix_and_bias(&model, &mut d, &q, &v);
+            forward_kinematics(&model, &mut d, &v);
+            mass_matrix_and_bias(&model, &mut d, &q, &v);
             coriolis_matrix(&model, &mut d, &q, &v);
             aba(&model, &mut d, &q, &v, &a);
             let _ = forward_dynamics_crba(&model, &mut d, &q, &v, &a);

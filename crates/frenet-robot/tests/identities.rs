@@ -6,8 +6,8 @@ use frenet_robot::linalg::cholesky_in_place;
 use frenet_robot::testing::{SplitMix64, random_chain};
 use frenet_robot::{
     Data, Model, Vec3, aba, coriolis_matrix, crba, forward_dynamics_crba, forward_kinematics,
-    frame_jacobian, frame_position, frame_rotation, gravity, kinetic_energy, nonlinear_effects,
-    position_and_jacobian, potential_energy, rnea,
+    frame_jacobian, frame_position, frame_rotation, gravity, kinetic_energy, mass_matrix_and_bias,
+    nonlinear_effects, position_and_jacobian, potential_energy, rnea,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -113,6 +113,57 @@ fn crba_columns_equal_rnea_with_unit_accelerations_minus_bias() {
             1e-12,
             &format!("{}: CRBA vs RNEA", c.model.name()),
         );
+    }
+}
+
+#[test]
+fn fused_mass_matrix_and_bias_equals_crba_and_nonlinear_effects() {
+    let mut rng = SplitMix64::new(77);
+    for c in cases() {
+        let n = c.model.nq();
+        let mut d = c.model.new_data();
+        let m = crba(&c.model, &mut d, &c.q).clone();
+        let nle = nonlinear_effects(&c.model, &mut d, &c.q, &c.v).clone();
+        let name = c.model.name();
+        let check = |d: &Data, what: &str| {
+            assert_close_mat(&d.m, &m, 1e-12, &format!("{name}: fused M ({what})"));
+            assert_close_vec(&d.nle, &nle, 1e-12, &format!("{name}: fused n ({what})"));
+        };
+        // Fresh workspace: computes its own kinematics.
+        let mut d1 = c.model.new_data();
+        mass_matrix_and_bias(&c.model, &mut d1, &c.q, &c.v);
+        check(&d1, "fresh data");
+        // Reusing the kinematics of position_and_jacobian at the same q.
+        let mut d2 = c.model.new_data();
+        position_and_jacobian(&c.model, &mut d2, &c.q, c.model.tip());
+        assert!(d2.kinematics_at(&c.q));
+        mass_matrix_and_bias(&c.model, &mut d2, &c.q, &c.v);
+        check(&d2, "after position_and_jacobian");
+        // Stale kinematics at another q must not be reused.
+        let q_other = rng.vector(n, -1.0, 1.0);
+        let mut d3 = c.model.new_data();
+        position_and_jacobian(&c.model, &mut d3, &q_other, c.model.tip());
+        assert!(!d3.kinematics_at(&c.q));
+        mass_matrix_and_bias(&c.model, &mut d3, &c.q, &c.v);
+        check(&d3, "after position_and_jacobian at another q");
+        assert!(d3.kinematics_at(&c.q));
+        // Placements written by hand are not trusted after invalidate_kinematics.
+        forward_kinematics(&c.model, &mut d3, &c.q);
+        d3.body_pos[0].x += 1.0;
+        d3.invalidate_kinematics();
+        mass_matrix_and_bias(&c.model, &mut d3, &c.q, &c.v);
+        check(&d3, "after invalidate_kinematics");
+        // The placements afterwards are those of forward_kinematics.
+        let mut d4 = c.model.new_data();
+        forward_kinematics(&c.model, &mut d4, &c.q);
+        assert_eq!(d3.body_rot, d4.body_rot);
+        assert_eq!(d3.body_pos, d4.body_pos);
+        // Other algorithms in between (which overwrite the scratch) do not matter.
+        rnea(&c.model, &mut d3, &q_other, &c.v, &c.a);
+        aba(&c.model, &mut d3, &q_other, &c.v, &c.a);
+        coriolis_matrix(&c.model, &mut d3, &q_other, &c.v);
+        mass_matrix_and_bias(&c.model, &mut d3, &c.q, &c.v);
+        check(&d3, "after other algorithms at another q");
     }
 }
 

@@ -44,50 +44,69 @@ enum Terms<'a> {
     Gravity,
 }
 
+/// `w × (x e_z)` = (w_y x, −w_x x, 0).
+#[inline(always)]
+fn cross_z(w: &Vec3, x: f64) -> Vec3 {
+    Vec3::new(w.y * x, -w.x * x, 0.0)
+}
+
+/// The forward pass of the classic (non-spatial) Newton–Euler recursion in body coordinates:
+/// angular velocity ω, angular acceleration ω̇ and the linear acceleration `lin` of the body
+/// origin (gravity entering as the base acceleration −g), then the force and the moment about
+/// the body origin, f = m a + ω̇ × h + ω × (ω × h) and n = Ī ω̇ + ω × Ī ω + h × a (h = m c, Ī
+/// about the origin). Body i's parent is body i − 1 (a serial chain). Fills `data.local_*` and
+/// `data.f`.
 #[inline(always)]
 fn pass(model: &Model, data: &mut Data, q: &[f64], terms: Terms<'_>) {
     debug_assert_eq!(q.len(), model.nq());
-    let a0 = Motion {
-        w: Vec3::zeros(),
-        v: -model.gravity,
-    };
-    let v0 = Motion::default();
-    for (i, body) in model.bodies.iter().enumerate() {
-        let (r, p) = joint_placement(body, q[i]);
-        data.local_rot[i] = r;
-        data.local_pos[i] = p;
-        let (vp, ap) = match body.parent {
-            None => (v0, a0),
-            Some(j) => (data.v[j], data.a[j]),
+    let mut w = Vec3::zeros();
+    let mut wd = Vec3::zeros();
+    let mut lin = -model.gravity;
+    let bodies = model
+        .bodies
+        .iter()
+        .zip(q)
+        .zip(data.local_rot.iter_mut().zip(&mut data.local_pos))
+        .zip(&mut data.f);
+    for (i, (((body, &qi), (lr, lp)), fo)) in bodies.enumerate() {
+        debug_assert_eq!(body.parent, i.checked_sub(1));
+        let (r, p) = joint_placement(body, qi);
+        *lr = r;
+        *lp = p;
+        // Parent quantities at the child origin, then in child coordinates.
+        let lin_p = match terms {
+            Terms::Gravity => lin,
+            _ => lin + wd.cross(&p) + w.cross(&w.cross(&p)),
         };
-        let mut ai = ap.in_child(&r, &p);
+        lin = r.tr_mul(&lin_p);
         let inertia = &body.inertia;
-        match terms {
-            Terms::Gravity => {
-                data.f[i] = inertia.mul_motion(&ai);
-            }
+        let (fi, ni) = match terms {
+            Terms::Gravity => (lin * inertia.m, inertia.h.cross(&lin)),
             Terms::Nle(v) | Terms::Full(v, _) => {
-                let mut vi = vp.in_child(&r, &p);
                 let (qd, qdd) = match terms {
                     Terms::Full(_, a) => (v[i], a[i]),
                     _ => (v[i], 0.0),
                 };
+                let wp = r.tr_mul(&w);
+                wd = r.tr_mul(&wd);
                 if body.prismatic {
-                    vi.v.z += qd;
-                    ai.v.z += qdd;
+                    w = wp;
+                    lin += cross_z(&w, 2.0 * qd);
+                    lin.z += qdd;
                 } else {
-                    vi.w.z += qd;
-                    ai.w.z += qdd;
+                    w = wp;
+                    w.z += qd;
+                    wd += cross_z(&wp, qd);
+                    wd.z += qdd;
                 }
-                let c = cross_joint_motion(&vi, body.prismatic, qd);
-                ai.w += c.w;
-                ai.v += c.v;
-                let h = inertia.mul_motion(&vi);
-                data.f[i] = inertia.mul_motion(&ai) + vi.cross_force(&h);
-                data.v[i] = vi;
+                let h = &inertia.h;
+                let wh = w.cross(h);
+                let fi = lin * inertia.m + wd.cross(h) + w.cross(&wh);
+                let ni = inertia.i * wd + w.cross(&(inertia.i * w)) + h.cross(&lin);
+                (fi, ni)
             }
-        }
-        data.a[i] = ai;
+        };
+        *fo = Force { n: ni, f: fi };
     }
 }
 

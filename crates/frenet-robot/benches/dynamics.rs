@@ -5,8 +5,8 @@ use std::hint::black_box;
 use criterion::{Criterion, criterion_group, criterion_main};
 use frenet_robot::testing::SplitMix64;
 use frenet_robot::{
-    Model, aba, coriolis_matrix, crba, forward_dynamics_crba, gravity, mass_matrix_and_bias,
-    nonlinear_effects, position_and_jacobian, rnea,
+    Model, aba, aba_articulated, coriolis_matrix, crba, forward_dynamics_crba, gravity,
+    mass_matrix_and_bias, nonlinear_effects, position_and_jacobian, rnea,
 };
 
 fn gen3(c: &mut Criterion) {
@@ -72,6 +72,18 @@ fn gen3(c: &mut Criterion) {
     g.bench_function("aba", |b| {
         b.iter(|| {
             aba(
+                &model,
+                &mut data,
+                black_box(&q),
+                black_box(&v),
+                black_box(&tau),
+            );
+            black_box(data.q_ddot[0])
+        })
+    });
+    g.bench_function("aba_articulated", |b| {
+        b.iter(|| {
+            aba_articulated(
                 &model,
                 &mut data,
                 black_box(&q),

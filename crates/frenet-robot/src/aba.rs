@@ -4,6 +4,7 @@
 use nalgebra::DVector;
 
 use crate::data::Data;
+use crate::forward_dynamics::forward_dynamics_crba;
 use crate::kinematics::joint_placement;
 use crate::math::Vec3;
 use crate::model::Model;
@@ -26,10 +27,30 @@ fn art_times_joint(ia: &ArticulatedInertia, prismatic: bool) -> Force {
     }
 }
 
-/// Forward dynamics by the articulated-body algorithm: the joint accelerations q̈ that the joint
-/// forces `tau` [N·m or N] produce at (`q`, `v`), solving eq. (8) with armature. Result in
-/// `data.q_ddot` [rad/s² or m/s²], also returned.
+/// Forward dynamics: the joint accelerations q̈ that the joint forces `tau` [N·m or N] produce at
+/// (`q`, `v`), solving eq. (8) with armature. Result in `data.q_ddot` [rad/s² or m/s²], also
+/// returned. Computed by the faster of the two algorithms of this crate for the chains it is
+/// made for (≤ ~10 joints): M(q) and C q̇ + g in one pass and a Cholesky solve
+/// ([`crate::forward_dynamics_crba`], which also fills `data.m` and `data.nle`), falling back to
+/// the articulated-body algorithm ([`aba_articulated`]) if M is not numerically positive
+/// definite.
 pub fn aba<'d>(
+    model: &Model,
+    data: &'d mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+) -> &'d DVector<f64> {
+    if forward_dynamics_crba(model, data, q, v, tau).is_err() {
+        aba_articulated(model, data, q, v, tau);
+    }
+    &data.q_ddot
+}
+
+/// Forward dynamics by the articulated-body algorithm (O(n), body coordinates): the joint
+/// accelerations q̈ that the joint forces `tau` [N·m or N] produce at (`q`, `v`), solving eq. (8)
+/// with armature. Result in `data.q_ddot` [rad/s² or m/s²], also returned.
+pub fn aba_articulated<'d>(
     model: &Model,
     data: &'d mut Data,
     q: &[f64],

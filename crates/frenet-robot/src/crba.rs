@@ -35,6 +35,7 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
     update_local(model, data, q);
     update_world(model, data);
     data.stamp_kinematics(q);
+    data.stamp_kinematics(q);
     let n = model.nq();
     // The model is a serial chain (every body is an ancestor or descendant of every other),
     // so the loops below write every entry of M.

@@ -17,7 +17,7 @@
 //! | [`crba`] | `crba.rs` | `data.m` (both triangles) |
 //! | [`mass_matrix_and_bias`] | `mass_bias.rs` | `data.m` and `data.nle` in one pass |
 //! | [`coriolis_matrix`] | `coriolis.rs` | `data.c` |
-//! | [`aba`] | `aba.rs` | `data.q_ddot` |
+//! | [`aba`], [`aba_articulated`] | `aba.rs` | `data.q_ddot` |
 //! | [`forward_dynamics_crba`] | `forward_dynamics.rs` | `data.q_ddot` (via CRBA + Cholesky) |
 //! | [`kinetic_energy`], [`potential_energy`] | `energy.rs` | returned |
 //!
@@ -44,7 +44,7 @@ pub(crate) mod spatial;
 pub mod testing;
 pub mod urdf;
 
-pub use aba::aba;
+pub use aba::{aba, aba_articulated};
 pub use builtin::BUILTIN_ROBOTS;
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;

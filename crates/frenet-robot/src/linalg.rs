@@ -10,12 +10,19 @@ use crate::error::NotPositiveDefinite;
 pub fn cholesky_in_place(a: &mut DMatrix<f64>) -> Result<(), NotPositiveDefinite> {
     let n = a.nrows();
     debug_assert_eq!(n, a.ncols());
+    // Left-looking, on the column-major storage: column j (rows j..n) minus the contributions
+    // L_jk · (column k) of the columns already factored, as contiguous slices.
+    let s = a.as_mut_slice();
     for j in 0..n {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            let l = a[(j, k)];
-            d -= l * l;
+        let (left, right) = s.split_at_mut(j * n);
+        let colj = &mut right[..n];
+        for colk in left.chunks_exact(n) {
+            let ljk = colk[j];
+            for (x, l) in colj[j..].iter_mut().zip(&colk[j..]) {
+                *x -= ljk * l;
+            }
         }
+        let d = colj[j];
         if !(d > 0.0 && d.is_finite()) {
             return Err(NotPositiveDefinite {
                 column: j,
@@ -23,18 +30,12 @@ pub fn cholesky_in_place(a: &mut DMatrix<f64>) -> Result<(), NotPositiveDefinite
             });
         }
         let djj = d.sqrt();
-        a[(j, j)] = djj;
+        colj[j] = djj;
         let inv = 1.0 / djj;
-        for i in (j + 1)..n {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= a[(i, k)] * a[(j, k)];
-            }
-            a[(i, j)] = s * inv;
+        for x in &mut colj[j + 1..] {
+            *x *= inv;
         }
-        for i in 0..j {
-            a[(i, j)] = 0.0;
-        }
+        colj[..j].fill(0.0);
     }
     Ok(())
 }
@@ -48,20 +49,23 @@ pub fn cholesky_solve_in_place(l: &DMatrix<f64>, b: &mut DVector<f64>) {
 pub fn cholesky_solve_slice(l: &DMatrix<f64>, b: &mut [f64]) {
     let n = l.nrows();
     debug_assert_eq!(b.len(), n);
-    // L y = b
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[(i, k)] * b[k];
+    let cols = l.as_slice().chunks_exact(n);
+    // L y = b, column by column: y_i = b_i / L_ii, then b_k −= L_ki y_i below.
+    for (i, col) in cols.clone().enumerate() {
+        let (head, tail) = b.split_at_mut(i + 1);
+        let yi = head[i] / col[i];
+        head[i] = yi;
+        for (x, lk) in tail.iter_mut().zip(&col[i + 1..]) {
+            *x -= lk * yi;
         }
-        b[i] = s / l[(i, i)];
     }
-    // Lᵀ x = y
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in (i + 1)..n {
-            s -= l[(k, i)] * b[k];
+    // Lᵀ x = y: x_i = (y_i − Σ_{k>i} L_ki x_k) / L_ii.
+    for (i, col) in cols.enumerate().rev() {
+        let (head, tail) = b.split_at_mut(i + 1);
+        let mut s = head[i];
+        for (x, lk) in tail.iter().zip(&col[i + 1..]) {
+            s -= lk * x;
         }
-        b[i] = s / l[(i, i)];
+        head[i] = s / col[i];
     }
 }

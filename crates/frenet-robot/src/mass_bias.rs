@@ -33,6 +33,12 @@ pub fn mass_matrix_and_bias(model: &Model, data: &mut Data, q: &[f64], v: &[f64]
     if !data.kinematics_at(q) {
         forward_kinematics(model, data, q);
     }
+    mass_and_bias_after_fk::<true>(model, data, v);
+}
+
+/// M (and n if `BIAS`) from the placements in `data` (which must be those at the q wanted).
+#[inline(always)]
+pub(crate) fn mass_and_bias_after_fk<const BIAS: bool>(model: &Model, data: &mut Data, v: &[f64]) {
     let n = model.nq();
     // Forward: base-frame inertias, joint subspaces, velocities, bias accelerations, forces.
     let mut vp = Motion::default();
@@ -61,6 +67,11 @@ pub fn mass_matrix_and_bias(model: &Model, data: &mut Data, q: &[f64], v: &[f64]
             }
         };
         let iw = body.inertia.in_parent(r, o);
+        *ic = iw;
+        *s = si;
+        if !BIAS {
+            continue;
+        }
         let sq = Motion {
             w: si.w * qd,
             v: si.v * qd,
@@ -75,8 +86,6 @@ pub fn mass_matrix_and_bias(model: &Model, data: &mut Data, q: &[f64], v: &[f64]
         };
         let h = iw.mul_motion(&vi);
         *f = iw.mul_motion(&ai) + vi.cross_force(&h);
-        *ic = iw;
-        *s = si;
         vp = vi;
         ap = ai;
     }
@@ -84,10 +93,12 @@ pub fn mass_matrix_and_bias(model: &Model, data: &mut Data, q: &[f64], v: &[f64]
     let mut fc = Force::default();
     let mut icc = Inertia::default();
     for i in (0..n).rev() {
-        fc += data.f[i];
         icc = icc.add(&data.ic[i]);
         let si = data.s[i];
-        data.nle[i] = si.dot(&fc);
+        if BIAS {
+            fc += data.f[i];
+            data.nle[i] = si.dot(&fc);
+        }
         let fi = icc.mul_motion(&si);
         fill_column(&mut data.m, &data.s[..=i], &fi, model.armature[i]);
     }

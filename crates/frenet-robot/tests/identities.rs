@@ -5,9 +5,9 @@
 use frenet_robot::linalg::cholesky_in_place;
 use frenet_robot::testing::{SplitMix64, random_chain};
 use frenet_robot::{
-    Data, Model, Vec3, aba, coriolis_matrix, crba, forward_dynamics_crba, forward_kinematics,
-    frame_jacobian, frame_position, frame_rotation, gravity, kinetic_energy, mass_matrix_and_bias,
-    nonlinear_effects, position_and_jacobian, potential_energy, rnea,
+    Data, Model, Vec3, aba, aba_articulated, coriolis_matrix, crba, forward_dynamics_crba,
+    forward_kinematics, frame_jacobian, frame_position, frame_rotation, gravity, kinetic_energy,
+    mass_matrix_and_bias, nonlinear_effects, position_and_jacobian, potential_energy, rnea,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -190,6 +190,22 @@ fn aba_inverts_rnea_and_agrees_with_crba_cholesky() {
             &qdd,
             1e-10,
             &format!("{}: CRBA+Cholesky vs ABA", c.model.name()),
+        );
+        let qdd3 = aba_articulated(&c.model, &mut d, &c.q, &c.v, &tau).clone();
+        assert_close_vec(
+            &qdd3,
+            &dv(&c.a),
+            1e-10,
+            &format!("{}: articulated-body algorithm∘RNEA", c.model.name()),
+        );
+        assert_close_vec(
+            &qdd3,
+            &qdd2,
+            1e-10,
+            &format!(
+                "{}: articulated-body algorithm vs CRBA+Cholesky",
+                c.model.name()
+            ),
         );
     }
 }

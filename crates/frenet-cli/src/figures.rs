@@ -2,21 +2,18 @@
 
 use std::path::Path;
 
+use crate::table::Table;
 use frenet_report::{Band, Figure, LineStyle, Panel, Path3d, Path3dSeries, PlotError, Series};
-use frenet_sim::recorder::Recorder;
 
 /// One named run for overlay figures (a single run for `frenet run`).
 pub struct RunSeries<'a> {
     pub label: &'a str,
-    pub rec: &'a Recorder,
+    pub rec: &'a Table,
     pub style: LineStyle,
 }
 
-fn col(rec: &Recorder, name: &str) -> Vec<f64> {
-    match rec.index(name) {
-        Some(j) => rec.column(j).collect(),
-        None => Vec::new(),
-    }
+fn col(rec: &Table, name: &str) -> Vec<f64> {
+    rec.col(name)
 }
 
 fn joint_panels(
@@ -71,7 +68,7 @@ pub fn write_all(
     let t_end = t.last().copied().unwrap_or(0.0);
 
     // Fig. 6: the path in 3D.
-    let points = |rec: &Recorder, a: &str, b: &str, c: &str| -> Vec<[f64; 3]> {
+    let points = |rec: &Table, a: &str, b: &str, c: &str| -> Vec<[f64; 3]> {
         let (x, y, z) = (col(rec, a), col(rec, b), col(rec, c));
         x.iter()
             .zip(&y)

@@ -11,6 +11,7 @@ use clap::{Parser, Subcommand};
 pub mod cmd;
 pub mod figures;
 pub mod outdir;
+pub mod table;
 
 /// Path following of robot manipulators with the non-orthogonal Serret–Frenet parametrization.
 #[derive(Debug, Parser)]
@@ -26,6 +27,8 @@ pub enum Command {
     Run(cmd::run::RunArgs),
     /// Time the controller tick, the closed-loop step and whole runs on this machine.
     Bench(cmd::bench::BenchArgs),
+    /// Compare two runs, or a run and a recorded robot log, as the paper's figures do.
+    Compare(cmd::compare::CompareArgs),
     /// Inspect and sample paths (`[path]` tables of scenario or path files).
     #[command(subcommand)]
     Path(cmd::path::PathCmd),
@@ -71,6 +74,7 @@ fn is_broken_pipe(e: &anyhow::Error) -> bool {
 pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> anyhow::Result<u8> {
     match cli.command {
         Command::Run(a) => cmd::run::run(a, out),
+        Command::Compare(a) => cmd::compare::run(a, out),
         Command::Bench(a) => cmd::bench::run(a, out),
         Command::Path(c) => cmd::path::run(c, out),
         Command::Model(c) => cmd::model::run(c, out),

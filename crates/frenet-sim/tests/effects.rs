@@ -212,3 +212,18 @@ fn sensors_and_delay_are_refused_without_sampled_control() {
         "{e}"
     );
 }
+
+#[test]
+fn the_experiment_like_scenario_runs_30_s_without_divergence() {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios/paper-experiment-like.toml");
+    let s = Scenario::from_file(&file).unwrap();
+    assert_eq!(s.duration, 30.0);
+    let r = simulate(&s, false, &mut |_| {});
+    assert!(r.termination.is_completed(), "{}", r.termination);
+    assert!(
+        r.metrics.e_d_norm.after[1].max < 2e-3,
+        "{:?}",
+        r.metrics.e_d_norm.after[1]
+    );
+}

@@ -122,9 +122,10 @@ pub fn write_results(
         .with_context(|| format!("cannot write {}", summary.display()))?;
     if plots && result.recorder.rows() > 1 {
         let bound = |i: usize| 2.0 * scenario.lambda / scenario.k_d[i];
+        let table = crate::table::Table::from_recorder(&result.recorder);
         let runs = [RunSeries {
             label: "simulation",
-            rec: &result.recorder,
+            rec: &table,
             style: LineStyle::Solid,
         }];
         figures::write_all(dir, &runs, scenario.n(), &bound, scenario.lambda, 1.0)?;

@@ -1,0 +1,103 @@
+//! Named columns of f64: a recorded run, a robot log read from CSV, or their resampling.
+
+use std::path::Path;
+
+use anyhow::{Context, bail};
+
+/// Columns of equal length, by name.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Table {
+    pub names: Vec<String>,
+    pub cols: Vec<Vec<f64>>,
+}
+
+impl Table {
+    /// The recorded time series of a run.
+    pub fn from_recorder(rec: &frenet_sim::recorder::Recorder) -> Table {
+        let names = frenet_sim::recorder::columns(rec.n);
+        let cols = (0..names.len()).map(|j| rec.column(j).collect()).collect();
+        Table { names, cols }
+    }
+
+    /// Reads a CSV file with a header of column names and numeric rows. Errors name the file,
+    /// the line and the column.
+    pub fn read_csv(file: &Path) -> anyhow::Result<Table> {
+        let shown = file.display();
+        let mut reader = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .from_path(file)
+            .with_context(|| format!("{shown}: cannot open"))?;
+        let names: Vec<String> = reader
+            .headers()
+            .with_context(|| format!("{shown}: cannot read the header"))?
+            .iter()
+            .map(str::to_string)
+            .collect();
+        if names.is_empty() || names.iter().all(|n| n.is_empty()) {
+            bail!("{shown}: the header is empty: expected column names such as t,q1,q2,…");
+        }
+        for (j, n) in names.iter().enumerate() {
+            if names[..j].contains(n) {
+                bail!("{shown}: column '{n}' appears twice in the header");
+            }
+        }
+        let mut cols = vec![Vec::new(); names.len()];
+        for (i, record) in reader.records().enumerate() {
+            let line = i + 2;
+            let record =
+                record.with_context(|| format!("{shown}: line {line}: not a valid CSV row"))?;
+            if record.len() != names.len() {
+                bail!(
+                    "{shown}: line {line}: {} fields, the header has {}",
+                    record.len(),
+                    names.len()
+                );
+            }
+            for (j, field) in record.iter().enumerate() {
+                let v: f64 = field.parse().map_err(|_| {
+                    anyhow::anyhow!(
+                        "{shown}: line {line}, column '{}': expected a number, found '{field}'",
+                        names[j]
+                    )
+                })?;
+                if !v.is_finite() {
+                    bail!(
+                        "{shown}: line {line}, column '{}': expected a finite number, found {field}",
+                        names[j]
+                    );
+                }
+                cols[j].push(v);
+            }
+        }
+        Ok(Table { names, cols })
+    }
+
+    pub fn get(&self, name: &str) -> Option<&[f64]> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|j| self.cols[j].as_slice())
+    }
+
+    pub fn rows(&self) -> usize {
+        self.cols.first().map_or(0, Vec::len)
+    }
+
+    pub fn push(&mut self, name: impl Into<String>, values: Vec<f64>) {
+        self.names.push(name.into());
+        self.cols.push(values);
+    }
+
+    /// The number of joints: the longest run of columns q1, q2, … present.
+    pub fn joints(&self) -> usize {
+        (1..)
+            .take_while(|i| self.get(&format!("q{i}")).is_some())
+            .count()
+    }
+
+    /// A column by name, or an empty vector.
+    pub fn col(&self, name: &str) -> Vec<f64> {
+        self.get(name).map(<[f64]>::to_vec).unwrap_or_default()
+    }
+}

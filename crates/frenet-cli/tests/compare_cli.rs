@@ -1,0 +1,282 @@
+//! `frenet compare`: a log made from a run's own t and q reproduces its e_d; logs at another
+//! rate are resampled; mismatches are refused with a clear message.
+
+use std::path::{Path, PathBuf};
+
+use clap::Parser;
+use frenet_cli::{Cli, run};
+
+fn scratch(name: &str) -> PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("frenet-compare-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn frenet(args: &[String]) -> anyhow::Result<u8> {
+    let cli =
+        Cli::try_parse_from(std::iter::once("frenet".to_string()).chain(args.iter().cloned()))
+            .unwrap();
+    let mut out = Vec::new();
+    run(cli, &mut out)
+}
+
+fn s(p: &Path) -> String {
+    p.display().to_string()
+}
+
+fn paper() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/paper-helix.toml")
+}
+
+/// Runs the paper case for 1.2 s into dir/run and writes a log with t, q1..q7 of every
+/// `stride`-th row (no q̇, no s: they must be recomputed).
+fn run_and_log(dir: &Path, stride: usize, extra_cols: &str) -> (PathBuf, PathBuf) {
+    let run_dir = dir.join("run");
+    assert_eq!(
+        frenet(&[
+            "run".into(),
+            s(&paper()),
+            "--out".into(),
+            s(&run_dir),
+            "--duration".into(),
+            "1.2".into(),
+            "--no-plots".into(),
+            "-q".into()
+        ])
+        .unwrap(),
+        0
+    );
+    let csv = std::fs::read_to_string(run_dir.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let keep: Vec<usize> = std::iter::once("t")
+        .chain(["q1", "q2", "q3", "q4", "q5", "q6", "q7"])
+        .chain(extra_cols.split(',').filter(|c| !c.is_empty()))
+        .map(|c| header.iter().position(|h| *h == c).unwrap())
+        .collect();
+    let mut log = keep
+        .iter()
+        .map(|&j| header[j])
+        .collect::<Vec<_>>()
+        .join(",")
+        + "\n";
+    for (i, line) in lines.enumerate() {
+        if i % stride == 0 {
+            let f: Vec<&str> = line.split(',').collect();
+            log += &(keep.iter().map(|&j| f[j]).collect::<Vec<_>>().join(",") + "\n");
+        }
+    }
+    let log_file = dir.join("robot-log.csv");
+    std::fs::write(&log_file, log).unwrap();
+    (run_dir, log_file)
+}
+
+fn diff_max(json: &serde_json::Value, signal: &str) -> f64 {
+    let sig = json["signals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["name"] == signal)
+        .unwrap_or_else(|| panic!("{signal}"));
+    sig["diff"][0]["max_abs"].as_f64().unwrap()
+}
+
+#[test]
+fn a_log_of_a_runs_t_and_q_reproduces_its_e_d() {
+    let dir = scratch("same");
+    let (run_dir, log) = run_and_log(&dir, 1, "");
+    let out = dir.join("cmp");
+    let code = frenet(&[
+        "compare".into(),
+        s(&run_dir),
+        s(&log),
+        "--scenario".into(),
+        s(&paper()),
+        "--out".into(),
+        s(&out),
+        "--no-plots".into(),
+    ])
+    .unwrap();
+    assert_eq!(code, 0);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("compare.json")).unwrap()).unwrap();
+    assert_eq!(json["grid"]["dt"].as_f64().unwrap(), 1e-3);
+    for sig in ["e_d1", "e_d2", "e_d3", "e_d_norm"] {
+        let d = diff_max(&json, sig);
+        assert!(d <= 1e-9, "{sig}: {d:e}");
+    }
+    // The run's own e_d is not zero, so the comparison is not vacuous.
+    let sig = json["signals"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|x| x["name"] == "e_d_norm")
+        .unwrap();
+    assert!(sig["a"][0]["max_abs"].as_f64().unwrap() > 1e-3);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_2ms_log_against_a_1ms_run_is_resampled_and_compared_with_figures() {
+    let dir = scratch("resample");
+    let (run_dir, log) = run_and_log(
+        &dir,
+        2,
+        "q_dot1,q_dot2,q_dot3,q_dot4,q_dot5,q_dot6,q_dot7,u1,u2,u3,u4,u5,u6,u7",
+    );
+    let out = dir.join("cmp");
+    let code = frenet(&[
+        "compare".into(),
+        s(&log),
+        s(&run_dir),
+        "--scenario".into(),
+        s(&paper()),
+        "--out".into(),
+        s(&out),
+        "--labels".into(),
+        "experiment,simulation".into(),
+    ])
+    .unwrap();
+    assert_eq!(code, 0);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("compare.json")).unwrap()).unwrap();
+    assert_eq!(json["grid"]["dt"].as_f64().unwrap(), 2e-3);
+    assert_eq!(json["grid"]["samples"].as_u64().unwrap(), 601);
+    assert!(diff_max(&json, "e_d_norm") <= 1e-9);
+    // With q̇ in the log the velocity errors are recomputed exactly too; u is compared as logged.
+    assert!(
+        diff_max(&json, "e_q_dot1") <= 1e-9,
+        "{}",
+        diff_max(&json, "e_q_dot1")
+    );
+    assert_eq!(diff_max(&json, "u7"), 0.0);
+    for f in ["e_d.png", "e_q_dot_large.svg", "u_small.png", "path_3d.png"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn mismatches_are_refused_with_a_clear_message() {
+    let dir = scratch("refuse");
+    let (run_dir, log) = run_and_log(&dir, 1, "");
+    let refuse = |args: Vec<String>, needles: &[&str]| {
+        let msg = format!("{:#}", frenet(&args).unwrap_err());
+        for n in needles {
+            assert!(msg.contains(n), "{msg:?} should contain {n:?}");
+        }
+    };
+    let out = s(&dir.join("never"));
+    // A log without its scenario.
+    refuse(
+        vec![
+            "compare".into(),
+            s(&run_dir),
+            s(&log),
+            "--out".into(),
+            out.clone(),
+        ],
+        &["--scenario"],
+    );
+    // Joint counts.
+    let text = std::fs::read_to_string(&log).unwrap();
+    let six: String = text
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string() + "\n")
+        .collect();
+    let six_file = dir.join("six.csv");
+    std::fs::write(&six_file, six).unwrap();
+    refuse(
+        vec![
+            "compare".into(),
+            s(&run_dir),
+            s(&six_file),
+            "--scenario".into(),
+            s(&paper()),
+            "--out".into(),
+            out.clone(),
+        ],
+        &["joint counts differ", "q1..q6", "7 joints"],
+    );
+    // Units.
+    let deg_file = dir.join("deg.csv");
+    std::fs::write(&deg_file, text.replacen("q1,", "q1_deg,", 1)).unwrap();
+    refuse(
+        vec![
+            "compare".into(),
+            s(&run_dir),
+            s(&deg_file),
+            "--scenario".into(),
+            s(&paper()),
+            "--out".into(),
+            out.clone(),
+        ],
+        &["q1_deg", "units"],
+    );
+    // Time ranges: a log shifted by 10 s does not overlap.
+    let shifted: String = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 0 {
+                return l.to_string() + "\n";
+            }
+            let (t, rest) = l.split_once(',').unwrap();
+            format!("{},{rest}\n", t.parse::<f64>().unwrap() + 10.0)
+        })
+        .collect();
+    let shifted_file = dir.join("shifted.csv");
+    std::fs::write(&shifted_file, shifted).unwrap();
+    refuse(
+        vec![
+            "compare".into(),
+            s(&run_dir),
+            s(&shifted_file),
+            "--scenario".into(),
+            s(&paper()),
+            "--out".into(),
+            out.clone(),
+        ],
+        &["do not overlap"],
+    );
+    // Robots.
+    let vision = dir.join("vision.toml");
+    std::fs::write(
+        &vision,
+        std::fs::read_to_string(paper())
+            .unwrap()
+            .replace("\"kinova-gen3\"", "\"kinova-gen3-vision\""),
+    )
+    .unwrap();
+    refuse(
+        vec![
+            "compare".into(),
+            s(&run_dir),
+            s(&log),
+            "--scenario".into(),
+            s(&vision),
+            "--out".into(),
+            out.clone(),
+        ],
+        &["robots differ", "kinova-gen3-vision"],
+    );
+    // A malformed log names the line and column.
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, text.replacen("\n0,", "\nzero,", 1)).unwrap();
+    refuse(
+        vec![
+            "compare".into(),
+            s(&run_dir),
+            s(&bad),
+            "--scenario".into(),
+            s(&paper()),
+            "--out".into(),
+            out.clone(),
+        ],
+        &["line 2", "column 't'"],
+    );
+    assert!(!dir.join("never").exists(), "a refusal writes nothing");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -246,6 +246,11 @@ impl ClosedLoop {
     /// u_applied = saturate(u) from the last controller evaluation, and the saturation mask.
     pub fn apply_actuators(&mut self) {
         self.u_applied.copy_from(&self.out.u);
+        self.saturate_applied();
+    }
+
+    /// Saturates `u_applied` in place and records which joints saturated.
+    pub fn saturate_applied(&mut self) {
         self.saturated = match &self.saturation {
             Some(s) => s.apply(self.u_applied.as_mut_slice()),
             None => 0,

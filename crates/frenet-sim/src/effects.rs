@@ -204,8 +204,8 @@ impl Sensors {
                         0.0
                     };
                     self.q_dot_filtered[i] += alpha * (raw - self.q_dot_filtered[i]);
-                    q_dot_meas[i] = self.q_dot_filtered[i];
                 }
+                q_dot_meas.copy_from_slice(&self.q_dot_filtered);
             }
         }
         self.last_q.copy_from_slice(q_meas);

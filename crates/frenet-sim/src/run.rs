@@ -66,13 +66,14 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
         torque_stop,
         s_end: cl.path.domain().s_end,
         samples: 0,
+        progress_every: (n_samples / 100).max(1),
     };
     run.metrics.saturation_limit = cl.saturation.as_ref().map(|s| s.limit.clone());
     let mut x = cl.initial_state(scenario);
     let start = Instant::now();
     let mut steps = 0_u64;
     let mut radau_stats = None;
-    let progress_every = (n_samples / 100).max(1);
+    let progress_every = run.progress_every;
 
     let termination = match (scenario.control, scenario.integrator) {
         (
@@ -88,23 +89,8 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
                 let t = k as f64 * step;
                 cl.control(t, &x);
                 cl.apply_actuators();
-                if k < total {
-                    run.saturated_time(&cl, step);
-                }
-                if k.is_multiple_of(per_sample) {
-                    run.sample(t, &x, &cl);
-                    if (run.samples as usize).is_multiple_of(progress_every) {
-                        progress(t);
-                    }
-                }
-                if let Some(term) = run
-                    .check_state(t, &x, &cl)
-                    .or_else(|| run.check_control(t, &cl))
-                {
+                if let Some(term) = run.tick(k, total, per_sample, step, t, &x, &cl, progress) {
                     break term;
-                }
-                if k == total {
-                    break Termination::completed(t);
                 }
                 if semi {
                     if !cl.semi_implicit_step(t, &mut x, step) {
@@ -222,25 +208,9 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
                 cl.control_with(t, &x_meas, &q_dot_meas);
                 delay.push(cl.out.u.as_slice(), &mut delayed);
                 cl.u_applied.as_mut_slice().copy_from_slice(&delayed);
-                cl.saturated = match &cl.saturation {
-                    Some(sat) => sat.apply(cl.u_applied.as_mut_slice()),
-                    None => 0,
-                };
-                run.saturated_time(&cl, period);
-                if k.is_multiple_of(per_sample) {
-                    run.sample(t, &x, &cl);
-                    if (run.samples as usize).is_multiple_of(progress_every) {
-                        progress(t);
-                    }
-                }
-                if let Some(term) = run
-                    .check_state(t, &x, &cl)
-                    .or_else(|| run.check_control(t, &cl))
-                {
+                cl.saturate_applied();
+                if let Some(term) = run.tick(k, total, per_sample, period, t, &x, &cl, progress) {
                     break term;
-                }
-                if k == total {
-                    break Termination::completed(t);
                 }
                 plant_x[..n].copy_from_slice(&x[l.q()]);
                 plant_x[n..].copy_from_slice(&x[l.q_dot()]);
@@ -285,9 +255,41 @@ struct Runner<'a> {
     torque_stop: Vec<Option<f64>>,
     s_end: f64,
     samples: u64,
+    progress_every: usize,
 }
 
 impl Runner<'_> {
+    /// The bookkeeping of fixed step k of `total` (period dt): saturated time, the sample
+    /// every `per_sample` steps, the termination checks. Some(termination) ends the run.
+    fn tick(
+        &mut self,
+        k: u64,
+        total: u64,
+        per_sample: u64,
+        dt: f64,
+        t: f64,
+        x: &[f64],
+        cl: &ClosedLoop,
+        progress: &mut dyn FnMut(f64),
+    ) -> Option<Termination> {
+        if k < total {
+            self.saturated_time(cl, dt);
+        }
+        if k.is_multiple_of(per_sample) {
+            self.sample(t, x, cl);
+            if (self.samples as usize).is_multiple_of(self.progress_every) {
+                progress(t);
+            }
+        }
+        if let Some(term) = self
+            .check_state(t, x, cl)
+            .or_else(|| self.check_control(t, cl))
+        {
+            return Some(term);
+        }
+        (k == total).then(|| Termination::completed(t))
+    }
+
     /// Adds `dt` to the saturated time of every joint saturated at the last evaluation.
     fn saturated_time(&mut self, cl: &ClosedLoop, dt: f64) {
         if cl.saturated != 0 {

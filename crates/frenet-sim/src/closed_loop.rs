@@ -62,6 +62,11 @@ pub struct ClosedLoop {
     pub u_applied: DVector<f64>,
     /// Joints saturated at the last evaluation (bit i = joint i + 1).
     pub saturated: u64,
+    /// The plant is the nominal model: dynamics run on `model`/`data`, reusing the controller's
+    /// kinematics at the same q.
+    shared_plant: bool,
+    /// q̈ of the last forward-dynamics evaluation [rad/s²].
+    q_ddot: DVector<f64>,
     pub path: Arc<Path>,
     pub cascade: Cascade,
     pub tip: FrameId,
@@ -120,6 +125,8 @@ impl ClosedLoop {
             saturation: scenario.plant.saturation.clone(),
             u_applied: DVector::zeros(n),
             saturated: 0,
+            shared_plant: scenario.plant.robot == "nominal" && scenario.plant.mass_scale == 1.0,
+            q_ddot: DVector::zeros(n),
             tip: model.tip(),
             model,
             path,
@@ -195,14 +202,15 @@ impl ClosedLoop {
         let n = l.n;
         let k = x[l.k()];
         self.apply_actuators();
-        frenet_robot::crba(&self.plant_model, &mut self.plant_data, &x[l.q()]);
-        self.a.copy_from(&self.plant_data.m);
-        let nle = frenet_robot::nonlinear_effects(
-            &self.plant_model,
-            &mut self.plant_data,
-            &x[l.q()],
-            &x[l.q_dot()],
-        );
+        let (pm, pd) = if self.shared_plant {
+            (&self.model, &mut self.data)
+        } else {
+            (&self.plant_model, &mut self.plant_data)
+        };
+        // M and n in one pass; with a shared plant the kinematics of `control` are reused.
+        frenet_robot::mass_matrix_and_bias(pm, pd, &x[l.q()], &x[l.q_dot()]);
+        self.a.copy_from(&pd.m);
+        let nle = &pd.nle;
         let kd = &self.cascade.dynamic.k_d;
         let kp = &self.cascade.dynamic.k_p;
         for i in 0..n {
@@ -258,7 +266,7 @@ impl ClosedLoop {
     }
 
     /// q̈ = M⁻¹(u − τ_f(q̇) − C q̇ − g) for the applied torque `u_applied`, eq. (8) plus
-    /// friction, on the plant model, into `self.plant_data.q_ddot`.
+    /// friction, on the plant model, into `self.q_ddot`.
     fn forward_dynamics(&mut self, q: &[f64], q_dot: &[f64]) {
         if let Some(fr) = &self.friction {
             for i in 0..q_dot.len() {
@@ -267,13 +275,13 @@ impl ClosedLoop {
         } else {
             self.b.copy_from(&self.u_applied);
         }
-        frenet_robot::aba(
-            &self.plant_model,
-            &mut self.plant_data,
-            q,
-            q_dot,
-            self.b.as_slice(),
-        );
+        let (pm, pd) = if self.shared_plant {
+            (&self.model, &mut self.data)
+        } else {
+            (&self.plant_model, &mut self.plant_data)
+        };
+        let q_ddot = frenet_robot::aba(pm, pd, q, q_dot, self.b.as_slice());
+        self.q_ddot.copy_from(q_ddot);
     }
 
     /// The plant alone driven by the held torque `u_applied`: (q, q̇)′ = (q̇, q̈). For sampled
@@ -295,7 +303,7 @@ impl OdeSystem for ClosedLoop {
         self.apply_actuators();
         self.forward_dynamics(&x[l.q()], &x[l.q_dot()]);
         dx[l.q()].copy_from_slice(&x[l.q_dot()]);
-        dx[l.q_dot()].copy_from_slice(self.plant_data.q_ddot.as_slice());
+        dx[l.q_dot()].copy_from_slice(self.q_ddot.as_slice());
         dx[l.e_q()].copy_from_slice(self.out.e_q_dot.as_slice());
         dx[l.k()] = self.out.k_dot;
         dx[l.s()] = self.s_dot;
@@ -316,6 +324,6 @@ impl OdeSystem for HeldPlant<'_> {
         let n = self.cl.layout.n;
         self.cl.forward_dynamics(&x[..n], &x[n..]);
         dx[..n].copy_from_slice(&x[n..]);
-        dx[n..].copy_from_slice(self.cl.plant_data.q_ddot.as_slice());
+        dx[n..].copy_from_slice(self.cl.q_ddot.as_slice());
     }
 }

@@ -227,3 +227,21 @@ fn the_experiment_like_scenario_runs_30_s_without_divergence() {
         r.metrics.e_d_norm.after[1]
     );
 }
+
+#[test]
+fn a_separate_but_identical_plant_model_gives_the_same_run() {
+    // The nominal plant shares the controller's kinematics; a plant loaded separately does not.
+    // Both must integrate the same dynamics.
+    let csv = |edit: &[(&str, &str)]| {
+        let r = simulate(&scenario(edit), true, &mut |_| {});
+        let mut out = Vec::new();
+        frenet_sim::output::write_timeseries_csv(&mut out, &r.recorder).unwrap();
+        out
+    };
+    let short = ("duration = 30.0", "duration = 0.5");
+    let separate = (
+        "[controller.kinematic]",
+        "[plant]\nmodel = \"kinova-gen3\"\n\n[controller.kinematic]",
+    );
+    assert_eq!(csv(&[short]), csv(&[short, separate]));
+}

@@ -1,0 +1,209 @@
+//! Cost per call of the robot kernels against the number of joints, and what output costs on the
+//! paper case. Prints two Markdown tables (BENCHMARKS.md holds a copy).
+//!
+//! `cargo run --release -p frenet-sim --example scaling [-- --quick]`
+//!
+//! Kernels run on `frenet_robot::testing::random_chain(n, seed)` for n = 3, 7, 14, 28, 56, with
+//! 64 random (q, q̇, τ) cycling; each figure is the median over batches of 64 calls of the
+//! per-call mean (`Instant` around each batch). The growth exponent is the least-squares slope
+//! of log(cost) against log(n) over n = 7…56. The output table runs the paper case with
+//! `record = true` at output periods 10, 5, 2 and 1 ms, and without recording.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use frenet_robot::testing::{SplitMix64, random_chain};
+use frenet_robot::{
+    aba, aba_articulated, coriolis_matrix, crba, mass_matrix_and_bias, nonlinear_effects,
+    position_and_jacobian, rnea,
+};
+use frenet_sim::scenario::PAPER_HELIX_TOML;
+use frenet_sim::{Scenario, simulate};
+
+const SIZES: [usize; 5] = [3, 7, 14, 28, 56];
+const BATCH: usize = 64;
+
+/// Median over `batches` batches of the per-call mean of `f` [ns], after a warm-up.
+fn median_ns(batches: usize, mut f: impl FnMut(usize)) -> f64 {
+    for k in 0..BATCH * 8 {
+        f(k);
+    }
+    let mut v: Vec<f64> = (0..batches)
+        .map(|b| {
+            let t0 = Instant::now();
+            for j in 0..BATCH {
+                f(b * BATCH + j);
+            }
+            t0.elapsed().as_nanos() as f64 / BATCH as f64
+        })
+        .collect();
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn slope(ns: &[f64], cost: &[f64]) -> f64 {
+    let xs: Vec<f64> = ns.iter().map(|n| n.ln()).collect();
+    let ys: Vec<f64> = cost.iter().map(|c| c.ln()).collect();
+    let mx = xs.iter().sum::<f64>() / xs.len() as f64;
+    let my = ys.iter().sum::<f64>() / ys.len() as f64;
+    let sxy: f64 = xs.iter().zip(&ys).map(|(x, y)| (x - mx) * (y - my)).sum();
+    let sxx: f64 = xs.iter().map(|x| (x - mx) * (x - mx)).sum();
+    sxy / sxx
+}
+
+fn show(ns: f64) -> String {
+    if ns < 10_000.0 {
+        format!("{ns:.0}")
+    } else {
+        format!("{:.1} k", ns / 1e3)
+    }
+}
+
+fn main() {
+    let quick = std::env::args().any(|a| a == "--quick");
+    let batches = if quick { 50 } else { 400 };
+    let runs = if quick { 1 } else { 5 };
+
+    type Kernel = (&'static str, &'static str);
+    let kernels: [Kernel; 7] = [
+        ("FK + J_v", "position_and_jacobian"),
+        ("RNEA", "rnea"),
+        ("nonlinear effects", "nonlinear_effects"),
+        ("CRBA", "crba"),
+        ("M and C q̇ + g fused", "mass_matrix_and_bias"),
+        ("ABA (articulated-body)", "aba_articulated"),
+        ("forward dynamics `aba`", "aba"),
+    ];
+    let kernels: Vec<Kernel> = kernels
+        .into_iter()
+        .chain([("Coriolis matrix", "coriolis_matrix")])
+        .collect();
+    let mut table = vec![vec![0.0; SIZES.len()]; kernels.len()];
+    for (c, &n) in SIZES.iter().enumerate() {
+        let model = random_chain(n, 42);
+        let mut data = model.new_data();
+        let tip = model.tip();
+        let mut rng = SplitMix64::new(7);
+        let inputs: Vec<[Vec<f64>; 3]> = (0..64)
+            .map(|_| {
+                [
+                    rng.vector(n, -2.0, 2.0),
+                    rng.vector(n, -1.0, 1.0),
+                    rng.vector(n, -5.0, 5.0),
+                ]
+            })
+            .collect();
+        let inp = |k: usize| &inputs[k % inputs.len()];
+        for (r, (_, name)) in kernels.iter().enumerate() {
+            let d = &mut data;
+            let m = &model;
+            table[r][c] = match *name {
+                "position_and_jacobian" => median_ns(batches, |k| {
+                    black_box(position_and_jacobian(m, d, &inp(k)[0], tip));
+                }),
+                "rnea" => median_ns(batches, |k| {
+                    let [q, v, a] = inp(k);
+                    rnea(m, d, q, v, a);
+                    black_box(d.tau[0]);
+                }),
+                "nonlinear_effects" => median_ns(batches, |k| {
+                    let [q, v, _] = inp(k);
+                    nonlinear_effects(m, d, q, v);
+                    black_box(d.nle[0]);
+                }),
+                "crba" => median_ns(batches, |k| {
+                    crba(m, d, &inp(k)[0]);
+                    black_box(d.m[(0, 0)]);
+                }),
+                "mass_matrix_and_bias" => median_ns(batches, |k| {
+                    let [q, v, _] = inp(k);
+                    mass_matrix_and_bias(m, d, q, v);
+                    black_box(d.m[(0, 0)]);
+                }),
+                "aba_articulated" => median_ns(batches, |k| {
+                    let [q, v, tau] = inp(k);
+                    aba_articulated(m, d, q, v, tau);
+                    black_box(d.q_ddot[0]);
+                }),
+                "aba" => median_ns(batches, |k| {
+                    let [q, v, tau] = inp(k);
+                    aba(m, d, q, v, tau);
+                    black_box(d.q_ddot[0]);
+                }),
+                "coriolis_matrix" => median_ns(batches, |k| {
+                    let [q, v, _] = inp(k);
+                    coriolis_matrix(m, d, q, v);
+                    black_box(d.c[(0, 0)]);
+                }),
+                _ => unreachable!("every kernel name is matched"),
+            };
+        }
+    }
+
+    println!(
+        "Cost per call [ns] on random serial chains (median of {batches} batches of {BATCH} calls)\n"
+    );
+    print!("| kernel | function |");
+    for n in SIZES {
+        print!(" n = {n} |");
+    }
+    println!(" exponent (n = 7…56) |");
+    print!("|---|---|");
+    for _ in SIZES {
+        print!("---:|");
+    }
+    println!("---:|");
+    let ns: Vec<f64> = SIZES[1..].iter().map(|&n| n as f64).collect();
+    for (r, (label, name)) in kernels.iter().enumerate() {
+        print!("| {label} | `{name}` |");
+        for v in &table[r] {
+            print!(" {} |", show(*v));
+        }
+        println!(" {:.2} |", slope(&ns, &table[r][1..]));
+    }
+
+    // What output costs: the paper case recorded at several output periods.
+    println!(
+        "\nThe paper case (30 s, semi-implicit, h = 1 ms): wall time of `simulate`, median of {runs} runs\n"
+    );
+    println!(
+        "| output | samples | wall time [ms] | real-time factor | output cost per sample [ns] |"
+    );
+    println!("|---|---:|---:|---:|---:|");
+    let paper = |every: Option<f64>| {
+        let text = match every {
+            Some(e) => PAPER_HELIX_TOML.replacen("every = 0.001", &format!("every = {e}"), 1),
+            None => PAPER_HELIX_TOML.to_string(),
+        };
+        Scenario::from_toml(&text, "scaling", "paper", None).expect("valid edit of the paper case")
+    };
+    let wall = |s: &Scenario, record: bool| {
+        let mut v: Vec<(f64, u64)> = (0..runs)
+            .map(|_| {
+                let r = simulate(s, record, &mut |_| {});
+                (r.stats.wall_time, r.stats.samples)
+            })
+            .collect();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0));
+        v[v.len() / 2]
+    };
+    let (base, base_samples) = wall(&paper(None), false);
+    println!(
+        "| none (`record = false`, metrics only, 1 ms) | {base_samples} | {:.1} | {:.0} | – |",
+        base * 1e3,
+        30.0 / base
+    );
+    for every in [0.01, 0.005, 0.002, 0.001] {
+        let s = paper(Some(every));
+        let (w, samples) = wall(&s, true);
+        // Against the unrecorded run, whose metrics see every step: recording at period T adds
+        // the rows; a longer period also skips metric updates, so the difference can be < 0.
+        let per_sample = (w - base) * 1e9 / samples as f64;
+        println!(
+            "| recorded every {:.0} ms | {samples} | {:.1} | {:.0} | {per_sample:.0} |",
+            every * 1e3,
+            w * 1e3,
+            30.0 / w
+        );
+    }
+}

@@ -230,18 +230,22 @@ fn the_experiment_like_scenario_runs_30_s_without_divergence() {
 
 #[test]
 fn a_separate_but_identical_plant_model_gives_the_same_run() {
-    // The nominal plant shares the controller's kinematics; a plant loaded separately does not.
-    // Both must integrate the same dynamics.
-    let csv = |edit: &[(&str, &str)]| {
-        let r = simulate(&scenario(edit), true, &mut |_| {});
-        let mut out = Vec::new();
-        frenet_sim::output::write_timeseries_csv(&mut out, &r.recorder).unwrap();
-        out
-    };
+    // The nominal plant shares the controller's kinematics; a plant loaded separately computes
+    // its own (by another code path, so equal only to rounding). Both integrate the same dynamics.
     let short = ("duration = 30.0", "duration = 0.5");
     let separate = (
         "[controller.kinematic]",
         "[plant]\nmodel = \"kinova-gen3\"\n\n[controller.kinematic]",
     );
-    assert_eq!(csv(&[short]), csv(&[short, separate]));
+    let a = simulate(&scenario(&[short]), true, &mut |_| {});
+    let b = simulate(&scenario(&[short, separate]), true, &mut |_| {});
+    assert_eq!(a.recorder.data.len(), b.recorder.data.len());
+    let worst = a
+        .recorder
+        .data
+        .iter()
+        .zip(&b.recorder.data)
+        .map(|(x, y)| (x - y).abs() / (1.0 + x.abs()))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-10, "largest relative difference {worst:e}");
 }

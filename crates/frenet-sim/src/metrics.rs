@@ -19,11 +19,19 @@ pub struct WindowStat {
 }
 
 impl WindowStat {
+    #[inline]
     fn add(&mut self, x: f64) {
         self.max = self.max.max(x);
         self.sum_sq += x * x;
         self.samples += 1;
-        self.rms = (self.sum_sq / self.samples as f64).sqrt();
+    }
+
+    fn finish(&mut self) {
+        self.rms = if self.samples > 0 {
+            (self.sum_sq / self.samples as f64).sqrt()
+        } else {
+            0.0
+        };
     }
 }
 
@@ -136,6 +144,19 @@ impl Metrics {
             sigma_min_time: 0.0,
             saturated_time: vec![0.0; n],
             saturation_limit: None,
+        }
+    }
+
+    /// Fills the RMS values from the sums (once, at the end of a run).
+    pub fn finish(&mut self) {
+        self.e_d_norm.whole.finish();
+        for w in self
+            .e_d_norm
+            .after
+            .iter_mut()
+            .chain(self.e_q_dot.iter_mut().flat_map(|v| v.after.iter_mut()))
+        {
+            w.finish();
         }
     }
 

@@ -239,6 +239,7 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
         real_time_factor: termination.time / wall_time.max(1e-12),
         radau5: radau_stats,
     };
+    run.metrics.finish();
     RunResult {
         recorder: run.recorder,
         metrics: run.metrics,

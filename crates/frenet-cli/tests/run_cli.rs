@@ -32,7 +32,8 @@ fn run_writes_every_output_and_refuses_to_overwrite() {
     let dir = scratch("paper");
     let out = dir.join("paper");
     let out_s = out.display().to_string();
-    let (r, stdout) = frenet(&["run", "--out", &out_s, "--duration", "1.5"]);
+    // The main job exactly: no scenario, the whole 30 s paper case, every output.
+    let (r, stdout) = frenet(&["run", "--out", &out_s]);
     assert_eq!(r.unwrap(), 0);
     assert!(stdout.contains("completed"), "{stdout}");
     assert!(stdout.contains("max ‖e_d‖ after 1 s"), "{stdout}");
@@ -72,7 +73,7 @@ fn run_writes_every_output_and_refuses_to_overwrite() {
     );
     assert!(header.ends_with(",u_applied7"), "{header}");
     assert_eq!(header.split(',').count(), 16 + 7 * 7);
-    assert_eq!(csv.lines().count(), 1 + 1501);
+    assert_eq!(csv.lines().count(), 1 + 30001);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["termination"]["kind"], "completed");

@@ -88,6 +88,15 @@ fn bench_json_has_the_documented_keys_and_no_allocation_per_call() {
     assert!(num(&v, &["run", "real_time_factor"]) > 0.0);
     assert_eq!(v["run"]["termination"], "completed");
     assert_eq!(num(&v, &["run", "steps"]), 500.0);
+    for k in [
+        "fk_jacobian_ns",
+        "rnea_ns",
+        "crba_ns",
+        "aba_ns",
+        "coriolis_ns",
+    ] {
+        assert!(num(&v, &["kernels", k]) > 0.0, "kernels.{k}");
+    }
 }
 
 #[test]

@@ -66,6 +66,23 @@ pub struct BenchReport {
     pub step: KernelStats,
     /// Whole integrations without output.
     pub run: RunStats,
+    /// The robot kernels alone on the scenario's model, at 64 random states cycling.
+    pub kernels: Kernels,
+}
+
+/// Medians [ns] of the robot kernels (batched, as `tick.median_ns`).
+#[derive(Debug, Serialize)]
+pub struct Kernels {
+    /// `position_and_jacobian`: FK + p + the 6×n frame Jacobian of the tip.
+    pub fk_jacobian_ns: f64,
+    /// `rnea`: τ = M q̈ + C q̇ + g.
+    pub rnea_ns: f64,
+    /// `crba`: M(q), both triangles.
+    pub crba_ns: f64,
+    /// `aba`: forward dynamics q̈ = M⁻¹(τ − C q̇ − g).
+    pub aba_ns: f64,
+    /// `coriolis_matrix`: C(q, q̇).
+    pub coriolis_ns: f64,
 }
 
 #[derive(Debug, Serialize)]
@@ -216,6 +233,7 @@ pub fn measure(scenario: &Scenario, runs: usize, calls: usize) -> BenchReport {
     let wall = med_min_max(&mut walls);
     let simulated_s = last.termination.time;
 
+    let kernels = kernels(&cl.model, calls);
     let (control, integrator, step_s) = describe(scenario);
     BenchReport {
         schema: SCHEMA,
@@ -251,7 +269,79 @@ pub fn measure(scenario: &Scenario, runs: usize, calls: usize) -> BenchReport {
             termination: last.termination.kind.as_str(),
             steps: last.stats.steps,
         },
+        kernels,
     }
+}
+
+/// The robot kernels on `model` at 64 random (q, q̇, q̈/τ) cycling, medians of batches.
+fn kernels(model: &frenet_robot::Model, calls: usize) -> Kernels {
+    let n = model.nq();
+    let tip = model.tip();
+    let mut data = model.new_data();
+    let mut rng = frenet_robot::testing::SplitMix64::new(7);
+    let inputs: Vec<[Vec<f64>; 3]> = (0..64)
+        .map(|_| {
+            [
+                rng.vector(n, -2.0, 2.0),
+                rng.vector(n, -1.0, 1.0),
+                rng.vector(n, -5.0, 5.0),
+            ]
+        })
+        .collect();
+    let inp = |k: usize| &inputs[k % inputs.len()];
+    let d = &mut data;
+    let fk_jacobian_ns = batched_median(calls, |k| {
+        std::hint::black_box(frenet_robot::position_and_jacobian(
+            model,
+            d,
+            &inp(k)[0],
+            tip,
+        ));
+    });
+    let rnea_ns = batched_median(calls, |k| {
+        let [q, v, a] = inp(k);
+        frenet_robot::rnea(model, d, q, v, a);
+        std::hint::black_box(d.tau[0]);
+    });
+    let crba_ns = batched_median(calls, |k| {
+        frenet_robot::crba(model, d, &inp(k)[0]);
+        std::hint::black_box(d.m[(0, 0)]);
+    });
+    let aba_ns = batched_median(calls, |k| {
+        let [q, v, tau] = inp(k);
+        frenet_robot::aba(model, d, q, v, tau);
+        std::hint::black_box(d.q_ddot[0]);
+    });
+    let coriolis_ns = batched_median(calls, |k| {
+        let [q, v, _] = inp(k);
+        frenet_robot::coriolis_matrix(model, d, q, v);
+        std::hint::black_box(d.c[(0, 0)]);
+    });
+    Kernels {
+        fk_jacobian_ns,
+        rnea_ns,
+        crba_ns,
+        aba_ns,
+        coriolis_ns,
+    }
+}
+
+/// Warm-up, then the median over batches of [`BATCH`] calls of the per-call mean [ns].
+fn batched_median(calls: usize, mut f: impl FnMut(usize)) -> f64 {
+    for k in 0..calls.min(2000) {
+        f(k);
+    }
+    let batch = BATCH.min(calls);
+    let mut means: Vec<f64> = (0..(calls / batch).max(1))
+        .map(|b| {
+            let t0 = Instant::now();
+            for j in 0..batch {
+                f(b * batch + j);
+            }
+            t0.elapsed().as_nanos() as f64 / batch as f64
+        })
+        .collect();
+    median(&mut means)
 }
 
 fn describe(s: &Scenario) -> (&'static str, &'static str, Option<f64>) {
@@ -572,6 +662,16 @@ fn print_text(out: &mut dyn Write, r: &BenchReport) -> anyhow::Result<()> {
             allocs(k)
         )?;
     }
+    let k = &r.kernels;
+    writeln!(
+        out,
+        "robot kernels (median): FK + J {}, RNEA {}, CRBA {}, ABA {}, Coriolis {}",
+        ns(k.fk_jacobian_ns),
+        ns(k.rnea_ns),
+        ns(k.crba_ns),
+        ns(k.aba_ns),
+        ns(k.coriolis_ns)
+    )?;
     writeln!(out)?;
     let w = &r.run.wall_time_s;
     writeln!(

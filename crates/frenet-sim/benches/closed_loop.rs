@@ -5,6 +5,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use frenet_sim::integrators::OdeSystem;
+use frenet_sim::integrators::radau5::Radau5;
 use frenet_sim::integrators::rk4::Rk4;
 use frenet_sim::scenario::PAPER_HELIX_TOML;
 use frenet_sim::{ClosedLoop, Scenario, simulate};
@@ -57,6 +58,51 @@ fn ticks(c: &mut Criterion) {
             black_box(x[0])
         })
     });
+    // One accepted adaptive step from x(0.5 s) of a radau5 run (with its step-size history), so
+    // the step is a typical one, not the first.
+    let mut radau = Radau5::new(cl.dim(), 1e-6, 1e-8);
+    let mut t_mid = 0.0;
+    let mut x_mid = x0.clone();
+    while t_mid < 0.5 {
+        if radau
+            .step_adaptive(&mut cl, &mut t_mid, &mut x_mid, 30.0)
+            .is_err()
+        {
+            break;
+        }
+    }
+    let h_mid = radau.h;
+    c.bench_function(
+        "closed-loop step: radau5, one accepted adaptive step (rtol 1e-6)",
+        |b| {
+            b.iter(|| {
+                x.copy_from_slice(&x_mid);
+                radau.h = h_mid;
+                let mut t = t_mid;
+                let _ = radau.step_adaptive(&mut cl, &mut t, &mut x, 30.0);
+                black_box(x[0])
+            })
+        },
+    );
+    // One period of sampled control: the law, the held torque, 4 RK4 substeps of the plant.
+    let mut plant_x = vec![0.0; 2 * cl.layout.n];
+    let mut rk4p = Rk4::new(2 * cl.layout.n);
+    let n = cl.layout.n;
+    c.bench_function(
+        "sampled control period: law + 4 rk4 substeps of the plant",
+        |b| {
+            b.iter(|| {
+                cl.control(0.0, &x0);
+                cl.apply_actuators();
+                plant_x[..n].copy_from_slice(&x0[..n]);
+                plant_x[n..].copy_from_slice(&x0[n..2 * n]);
+                for j in 0..4 {
+                    rk4p.step(&mut cl.plant(), j as f64 * 2.5e-4, &mut plant_x, 2.5e-4);
+                }
+                black_box(plant_x[0])
+            })
+        },
+    );
 }
 
 fn runs(c: &mut Criterion) {

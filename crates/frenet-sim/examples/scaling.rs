@@ -6,8 +6,8 @@
 //! Kernels run on `frenet_robot::testing::random_chain(n, seed)` for n = 3, 7, 14, 28, 56, with
 //! 64 random (q, q̇, τ) cycling; each figure is the median over batches of 64 calls of the
 //! per-call mean (`Instant` around each batch). The growth exponent is the least-squares slope
-//! of log(cost) against log(n) over n = 7…56. The output table runs the paper case with
-//! `record = true` at output periods 10, 5, 2 and 1 ms, and without recording.
+//! of log(cost) against log(n) over n = 7…56, and the local one from 28 to 56. The output table runs the paper case with
+//! output periods 10, 5, 2 and 1 ms, with `record = true` and `false`.
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -147,34 +147,36 @@ fn main() {
     for n in SIZES {
         print!(" n = {n} |");
     }
-    println!(" exponent (n = 7…56) |");
+    println!(" exponent (n = 7…56) | exponent (n = 28→56) |");
     print!("|---|---|");
     for _ in SIZES {
         print!("---:|");
     }
-    println!("---:|");
+    println!("---:|---:|");
     let ns: Vec<f64> = SIZES[1..].iter().map(|&n| n as f64).collect();
     for (r, (label, name)) in kernels.iter().enumerate() {
         print!("| {label} | `{name}` |");
         for v in &table[r] {
             print!(" {} |", show(*v));
         }
-        println!(" {:.2} |", slope(&ns, &table[r][1..]));
+        println!(
+            " {:.2} | {:.2} |",
+            slope(&ns, &table[r][1..]),
+            (table[r][4] / table[r][3]).log2()
+        );
     }
 
-    // What output costs: the paper case recorded at several output periods.
+    // What output costs: the paper case at several output periods, recorded and not. Metrics
+    // are updated at every output sample either way, so the difference is the recorder alone.
     println!(
         "\nThe paper case (30 s, semi-implicit, h = 1 ms): wall time of `simulate`, median of {runs} runs\n"
     );
     println!(
-        "| output | samples | wall time [ms] | real-time factor | output cost per sample [ns] |"
+        "| output period | samples | wall, metrics only [ms] | wall, recorded [ms] | real-time factor (recorded) | recording cost per sample [ns] |"
     );
-    println!("|---|---:|---:|---:|---:|");
-    let paper = |every: Option<f64>| {
-        let text = match every {
-            Some(e) => PAPER_HELIX_TOML.replacen("every = 0.001", &format!("every = {e}"), 1),
-            None => PAPER_HELIX_TOML.to_string(),
-        };
+    println!("|---|---:|---:|---:|---:|---:|");
+    let paper = |every: f64| {
+        let text = PAPER_HELIX_TOML.replacen("every = 0.001", &format!("every = {every}"), 1);
         Scenario::from_toml(&text, "scaling", "paper", None).expect("valid edit of the paper case")
     };
     let wall = |s: &Scenario, record: bool| {
@@ -187,23 +189,17 @@ fn main() {
         v.sort_by(|a, b| a.0.total_cmp(&b.0));
         v[v.len() / 2]
     };
-    let (base, base_samples) = wall(&paper(None), false);
-    println!(
-        "| none (`record = false`, metrics only, 1 ms) | {base_samples} | {:.1} | {:.0} | – |",
-        base * 1e3,
-        30.0 / base
-    );
     for every in [0.01, 0.005, 0.002, 0.001] {
-        let s = paper(Some(every));
+        let s = paper(every);
+        let (bare, _) = wall(&s, false);
         let (w, samples) = wall(&s, true);
-        // Against the unrecorded run, whose metrics see every step: recording at period T adds
-        // the rows; a longer period also skips metric updates, so the difference can be < 0.
-        let per_sample = (w - base) * 1e9 / samples as f64;
         println!(
-            "| recorded every {:.0} ms | {samples} | {:.1} | {:.0} | {per_sample:.0} |",
+            "| {:.0} ms | {samples} | {:.1} | {:.1} | {:.0} | {:.0} |",
             every * 1e3,
+            bare * 1e3,
             w * 1e3,
-            30.0 / w
+            30.0 / w,
+            (w - bare) * 1e9 / samples as f64
         );
     }
 }

@@ -67,6 +67,9 @@ pub struct Data {
     /// valid if `fk_valid` (see [`Data::kinematics_at`]).
     pub(crate) fk_q: Vec<f64>,
     pub(crate) fk_valid: bool,
+    /// sin q_i, cos q_i of every joint (computed together, see `math::sin_cos_into`).
+    pub(crate) sn: Vec<f64>,
+    pub(crate) cs: Vec<f64>,
 }
 
 impl Data {
@@ -103,6 +106,8 @@ impl Data {
             s: vec![Motion::default(); n],
             fk_q: vec![0.0; n],
             fk_valid: false,
+            sn: vec![0.0; n],
+            cs: vec![0.0; n],
         }
     }
 

@@ -2,7 +2,7 @@
 //! (Pinocchio's LOCAL_WORLD_ALIGNED); its linear rows are J_v = ∂k/∂q of eq. (7).
 
 use crate::data::Data;
-use crate::kinematics::{frame_position, joint_placement, rot_times_rz};
+use crate::kinematics::{frame_position, joint_placement_sc, rot_times_rz};
 use crate::math::{Vec3, mul3};
 use crate::model::{FrameId, Model};
 
@@ -52,10 +52,11 @@ fn fill_columns(model: &Model, data: &mut Data, frame: FrameId, p: &Vec3) {
 /// eq. (7)) and `data.body_rot` / `data.body_pos` as [`crate::forward_kinematics`] does.
 pub fn position_and_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: FrameId) -> Vec3 {
     debug_assert_eq!(q.len(), model.nq());
+    crate::math::sin_cos_into(q, &mut data.sn, &mut data.cs);
     for (i, body) in model.bodies.iter().enumerate() {
         match body.parent {
             None => {
-                let (r, p) = joint_placement(body, q[i]);
+                let (r, p) = joint_placement_sc(body, q[i], data.sn[i], data.cs[i]);
                 data.body_rot[i] = r;
                 data.body_pos[i] = p;
             }
@@ -67,7 +68,7 @@ pub fn position_and_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: F
                     data.body_pos[i] = pj + rj * body.trans + r.column(2) * q[i];
                     data.body_rot[i] = r;
                 } else {
-                    let (s, c) = crate::math::sin_cos(q[i]);
+                    let (s, c) = (data.sn[i], data.cs[i]);
                     data.body_pos[i] = pj + rj * body.trans;
                     data.body_rot[i] = rot_times_rz(&mul3(&rj, &body.rot), s, c);
                 }

@@ -19,6 +19,17 @@ pub(crate) fn joint_placement(body: &Body, qi: f64) -> (Mat3, Vec3) {
     }
 }
 
+/// [`joint_placement`] with (sin q_i, cos q_i) = (s, c) given (ignored for a prismatic joint).
+#[inline(always)]
+pub(crate) fn joint_placement_sc(body: &Body, qi: f64, s: f64, c: f64) -> (Mat3, Vec3) {
+    if body.prismatic {
+        let z = body.rot.column(2);
+        (body.rot, body.trans + z * qi)
+    } else {
+        (rot_times_rz(&body.rot, s, c), body.trans)
+    }
+}
+
 /// `r · Rz(θ)` with (sin θ, cos θ) = (s, c): only the first two columns mix.
 #[inline(always)]
 pub(crate) fn rot_times_rz(r: &Mat3, s: f64, c: f64) -> Mat3 {
@@ -33,10 +44,15 @@ pub(crate) fn rot_times_rz(r: &Mat3, s: f64, c: f64) -> Mat3 {
 #[inline(always)]
 pub(crate) fn update_local(model: &Model, data: &mut Data, q: &[f64]) {
     debug_assert_eq!(q.len(), model.nq());
-    for (i, body) in model.bodies.iter().enumerate() {
-        let (r, p) = joint_placement(body, q[i]);
-        data.local_rot[i] = r;
-        data.local_pos[i] = p;
+    crate::math::sin_cos_into(q, &mut data.sn, &mut data.cs);
+    let it = model
+        .bodies
+        .iter()
+        .zip(q)
+        .zip(data.sn.iter().zip(&data.cs))
+        .zip(data.local_rot.iter_mut().zip(&mut data.local_pos));
+    for (((body, &qi), (&s, &c)), (lr, lp)) in it {
+        (*lr, *lp) = joint_placement_sc(body, qi, s, c);
     }
 }
 

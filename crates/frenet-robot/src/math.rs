@@ -97,6 +97,55 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// [`sin_cos`] of every `q[i]` into `s[i]`, `c[i]` (bitwise the same values), written without
+/// branches so that the loop vectorizes: the quadrant k mod 4 is read from the low mantissa bits
+/// of `x · 2/π + 1.5·2⁵²` and applied by bit selects and sign flips.
+#[inline(always)]
+pub(crate) fn sin_cos_into(q: &[f64], s: &mut [f64], c: &mut [f64]) {
+    const SHIFT: f64 = 6755399441055744.0;
+    const SIGN: u64 = 1 << 63;
+    if q.iter().any(|x| x.is_nan() || x.abs() >= 1e5) {
+        for ((x, s), c) in q.iter().zip(s).zip(c) {
+            (*s, *c) = sin_cos(*x);
+        }
+        return;
+    }
+    for ((&x, so), co) in q.iter().zip(s).zip(c) {
+        let t = x * core::f64::consts::FRAC_2_PI + SHIFT;
+        let kf = t - SHIFT;
+        // t = 1.5·2⁵² + k exactly, so its two lowest mantissa bits are k mod 4.
+        let k = t.to_bits();
+        let r = ((x - kf * PIO2_HI) - kf * PIO2_MID) - kf * PIO2_LO;
+        let r2 = r * r;
+        let sr = r
+            * (1.0
+                + r2 * (-1.0 / 6.0
+                    + r2 * (1.0 / 120.0
+                        + r2 * (-1.0 / 5040.0
+                            + r2 * (1.0 / 362880.0
+                                + r2 * (-1.0 / 39916800.0
+                                    + r2 * (1.0 / 6227020800.0
+                                        + r2 * (-1.0 / 1307674368000.0
+                                            + r2 * (1.0 / 355687428096000.0)))))))));
+        let cr = 1.0
+            + r2 * (-0.5
+                + r2 * (1.0 / 24.0
+                    + r2 * (-1.0 / 720.0
+                        + r2 * (1.0 / 40320.0
+                            + r2 * (-1.0 / 3628800.0
+                                + r2 * (1.0 / 479001600.0
+                                    + r2 * (-1.0 / 87178291200.0
+                                        + r2 * (1.0 / 20922789888000.0))))))));
+        // k odd: swap; sin negative for k ≡ 2, 3, cos negative for k ≡ 1, 2 (mod 4).
+        let odd = 0u64.wrapping_sub(k & 1);
+        let (sb, cb) = (sr.to_bits(), cr.to_bits());
+        let sv = (cb & odd) | (sb & !odd);
+        let cv = (sb & odd) | (cb & !odd);
+        *so = f64::from_bits(sv ^ ((k << 62) & SIGN));
+        *co = f64::from_bits(cv ^ ((k.wrapping_add(1) << 62) & SIGN));
+    }
+}
+
 /// `a · b` for 3×3 matrices, written out (nalgebra's generic product is not always inlined).
 #[inline(always)]
 pub(crate) fn mul3(a: &Mat3, b: &Mat3) -> Mat3 {
@@ -169,6 +218,21 @@ mod tests {
             );
         }
         assert!(sin_cos(f64::NAN).0.is_nan());
+        let q: Vec<f64> = (0..4000).map(|i| -150.0 + 0.0753 * i as f64).collect();
+        let (mut s, mut c) = (vec![0.0; q.len()], vec![0.0; q.len()]);
+        sin_cos_into(&q, &mut s, &mut c);
+        for ((x, s), c) in q.iter().zip(&s).zip(&c) {
+            let (s0, c0) = sin_cos(*x);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (s0.to_bits(), c0.to_bits()),
+                "{x}"
+            );
+        }
+        let q = [0.3, f64::NAN, 2e5, -0.0];
+        let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+        sin_cos_into(&q, &mut s, &mut c);
+        assert!(s[1].is_nan() && s[2] == 2e5f64.sin() && c[3] == 1.0 && s[0] == sin_cos(0.3).0);
         assert_eq!(sin_cos(1e6), 1e6f64.sin_cos());
     }
 }

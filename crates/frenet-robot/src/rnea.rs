@@ -4,7 +4,7 @@
 use nalgebra::DVector;
 
 use crate::data::Data;
-use crate::kinematics::joint_placement;
+use crate::kinematics::joint_placement_sc;
 use crate::math::Vec3;
 use crate::model::Model;
 use crate::spatial::{Force, Motion};
@@ -62,15 +62,16 @@ fn pass(model: &Model, data: &mut Data, q: &[f64], terms: Terms<'_>) {
     let mut w = Vec3::zeros();
     let mut wd = Vec3::zeros();
     let mut lin = -model.gravity;
+    crate::math::sin_cos_into(q, &mut data.sn, &mut data.cs);
     let bodies = model
         .bodies
         .iter()
         .zip(q)
         .zip(data.local_rot.iter_mut().zip(&mut data.local_pos))
-        .zip(&mut data.f);
-    for (i, (((body, &qi), (lr, lp)), fo)) in bodies.enumerate() {
+        .zip(data.f.iter_mut().zip(data.sn.iter().zip(&data.cs)));
+    for (i, (((body, &qi), (lr, lp)), (fo, (&sn, &cs)))) in bodies.enumerate() {
         debug_assert_eq!(body.parent, i.checked_sub(1));
-        let (r, p) = joint_placement(body, qi);
+        let (r, p) = joint_placement_sc(body, qi, sn, cs);
         *lr = r;
         *lp = p;
         // Parent quantities at the child origin, then in child coordinates.

@@ -35,16 +35,15 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
     update_local(model, data, q);
     update_world(model, data);
     data.stamp_kinematics(q);
-    data.stamp_kinematics(q);
     let n = model.nq();
-    // The model is a serial chain (every body is an ancestor or descendant of every other),
-    // so the loops below write every entry of M.
-    for i in 0..n {
-        data.ic[i] = model.bodies[i].inertia;
-    }
+    // The model is a serial chain (body i − 1 is the parent of body i), so the composite
+    // inertia is a running value (kept in registers, not re-read from memory) and the loops
+    // below write every entry of M.
+    let mut ici = Inertia::default();
     for i in (0..n).rev() {
         let body = &model.bodies[i];
-        let ici = data.ic[i];
+        debug_assert_eq!(body.parent, i.checked_sub(1));
+        ici = ici.add(&body.inertia);
         let f = inertia_times_joint(&ici, body.prismatic);
         data.m[(i, i)] = joint_force(&f, body.prismatic) + model.armature[i];
         // I^c_i S_i and S_i in base coordinates.
@@ -64,9 +63,8 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
                 v: o.cross(&z),
             }
         };
-        if let Some(p) = body.parent {
-            let up = ici.in_parent(&data.local_rot[i], &data.local_pos[i]);
-            data.ic[p] = data.ic[p].add(&up);
+        if i > 0 {
+            ici = ici.in_parent(&data.local_rot[i], &data.local_pos[i]);
         }
     }
     for i in 0..n {

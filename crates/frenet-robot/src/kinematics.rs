@@ -56,22 +56,29 @@ pub(crate) fn update_local(model: &Model, data: &mut Data, q: &[f64]) {
     }
 }
 
-/// Composes the joint placements into `base_from_body` (after [`update_local`]).
+/// Composes the joint placements into `base_from_body` (after [`update_local`]). The chain is
+/// serial (body i − 1 is the parent of body i): the running placement stays in registers
+/// instead of being read back from the store of the previous iteration.
 #[inline(always)]
 pub(crate) fn update_world(model: &Model, data: &mut Data) {
-    for (i, body) in model.bodies.iter().enumerate() {
-        let (r, p) = (data.local_rot[i], data.local_pos[i]);
-        match body.parent {
-            None => {
-                data.body_rot[i] = r;
-                data.body_pos[i] = p;
-            }
-            Some(j) => {
-                let rj = data.body_rot[j];
-                data.body_pos[i] = data.body_pos[j] + rj * p;
-                data.body_rot[i] = mul3(&rj, &r);
-            }
+    let mut rw = Mat3::identity();
+    let mut pw = Vec3::zeros();
+    let it = model
+        .bodies
+        .iter()
+        .zip(data.local_rot.iter().zip(&data.local_pos))
+        .zip(data.body_rot.iter_mut().zip(&mut data.body_pos));
+    for (i, ((body, (r, p)), (bo, po))) in it.enumerate() {
+        debug_assert_eq!(body.parent, i.checked_sub(1));
+        if i == 0 {
+            rw = *r;
+            pw = *p;
+        } else {
+            pw += rw * p;
+            rw = mul3(&rw, r);
         }
+        *bo = rw;
+        *po = pw;
     }
 }
 

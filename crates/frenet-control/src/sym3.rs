@@ -2,9 +2,41 @@
 
 use crate::math::Mat3;
 
-/// The smallest eigenvalue of a symmetric 3×3 matrix, by the trigonometric closed form of
-/// Smith (1961), "Eigenvalues of a symmetric 3×3 matrix", Comm. ACM 4(4).
+/// The smallest eigenvalue of a symmetric 3×3 matrix.
+///
+/// For a positive definite A (the controller's L·Lᵀ) the characteristic polynomial
+/// p(λ) = det(A − λI) = −λ³ + c₂λ² − c₁λ + c₀ is positive, decreasing and convex on [0, λ_min],
+/// so Newton's method started at 0 rises monotonically to λ_min without transcendental
+/// functions (the per-tick path). When it does not settle within a few steps (nearly equal
+/// eigenvalues, or A not positive definite) the trigonometric closed form decides.
 pub fn min_eigenvalue(a: &Mat3) -> f64 {
+    let c2 = a[(0, 0)] + a[(1, 1)] + a[(2, 2)];
+    let c1 = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(1, 0)] + a[(0, 0)] * a[(2, 2)]
+        - a[(0, 2)] * a[(2, 0)]
+        + a[(1, 1)] * a[(2, 2)]
+        - a[(1, 2)] * a[(2, 1)];
+    let c0 = a.determinant();
+    if c0 > 0.0 && c1 > 0.0 && c2 > 0.0 && c0.is_finite() {
+        let mut l = 0.0_f64;
+        for _ in 0..12 {
+            let p = ((c2 - l) * l - c1) * l + c0;
+            let dp = (2.0 * c2 - 3.0 * l) * l - c1;
+            if !(dp < 0.0) {
+                break;
+            }
+            let step = -p / dp;
+            l += step;
+            if step.abs() <= 4.0 * f64::EPSILON * l {
+                return l;
+            }
+        }
+    }
+    min_eigenvalue_closed_form(a)
+}
+
+/// The smallest eigenvalue of a symmetric 3×3 matrix by the trigonometric closed form of
+/// Smith (1961), "Eigenvalues of a symmetric 3×3 matrix", Comm. ACM 4(4).
+pub fn min_eigenvalue_closed_form(a: &Mat3) -> f64 {
     let p1 = a[(0, 1)].powi(2) + a[(0, 2)].powi(2) + a[(1, 2)].powi(2);
     let q = (a[(0, 0)] + a[(1, 1)] + a[(2, 2)]) / 3.0;
     if p1 == 0.0 {
@@ -43,6 +75,16 @@ mod tests {
             );
         }
         let diag = Mat3::from_diagonal(&nalgebra::Vector3::new(3.0, 0.5, 2.0));
-        assert_eq!(min_eigenvalue(&diag), 0.5);
+        assert!((min_eigenvalue(&diag) - 0.5).abs() < 1e-15);
+        assert_eq!(min_eigenvalue_closed_form(&diag), 0.5);
+        // Nearly equal and equal smallest eigenvalues, and a singular matrix.
+        for m in [
+            Mat3::from_diagonal(&nalgebra::Vector3::new(0.2, 0.2 + 1e-9, 4.0)),
+            Mat3::from_diagonal(&nalgebra::Vector3::new(1.0, 1.0, 1.0)),
+            Mat3::new(1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 2.0),
+        ] {
+            let reference = m.symmetric_eigen().eigenvalues.min();
+            assert!((min_eigenvalue(&m) - reference).abs() < 1e-12, "{m}");
+        }
     }
 }

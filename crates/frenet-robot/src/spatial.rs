@@ -122,16 +122,22 @@ impl Inertia {
     #[inline(always)]
     pub fn in_parent(&self, r: &Mat3, p: &Vec3) -> Inertia {
         // Ī' = R Ī Rᵀ − m [p]×² − [p]×[h']× − [h']×[p]×, with [a]×[b]× = b aᵀ − (a·b) 1.
-        let ir = rotate_symmetric(r, &self.i);
+        // The correction h' pᵀ + p hᵀ = h pᵀ + p hᵀ + m p pᵀ is symmetric: six entries.
+        let mut i = rotate_symmetric(r, &self.i);
         let h = r * self.h;
         let m = self.m;
-        let d = 2.0 * p.dot(&h) + m * p.norm_squared();
         let mp = p * m;
-        let mut i = ir - (h + mp) * p.transpose() - p * h.transpose();
-        i[(0, 0)] += d;
-        i[(1, 1)] += d;
-        i[(2, 2)] += d;
-        Inertia { m, h: h + mp, i }
+        let hn = h + mp;
+        let d = 2.0 * p.dot(&h) + mp.dot(p);
+        for a in 0..3 {
+            for b in 0..a {
+                let x = i[(a, b)] - hn[a] * p[b] - p[a] * h[b];
+                i[(a, b)] = x;
+                i[(b, a)] = x;
+            }
+            i[(a, a)] += d - (hn[a] + h[a]) * p[a];
+        }
+        Inertia { m, h: hn, i }
     }
 
     /// The inertia of the union of two bodies given in the same frame.

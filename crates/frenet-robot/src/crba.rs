@@ -6,24 +6,7 @@ use crate::data::Data;
 use crate::kinematics::{update_local, update_world};
 use crate::math::Vec3;
 use crate::model::Model;
-use crate::rnea::joint_force;
 use crate::spatial::{Force, Inertia, Motion};
-
-/// `I S` for the joint motion subspace S = (e_z, 0) (revolute) or (0, e_z) (prismatic).
-#[inline(always)]
-pub(crate) fn inertia_times_joint(i: &Inertia, prismatic: bool) -> Force {
-    if prismatic {
-        Force {
-            n: Vec3::new(i.h.y, -i.h.x, 0.0),
-            f: Vec3::new(0.0, 0.0, i.m),
-        }
-    } else {
-        Force {
-            n: i.i.column(2).into_owned(),
-            f: Vec3::new(-i.h.y, i.h.x, 0.0),
-        }
-    }
-}
 
 /// The joint-space inertia matrix M(q) of eq. (8) [kg·m², kg·m, kg] at `q`, armature added to the
 /// diagonal. Composite inertias I^c_i are accumulated from the tip to the base in body
@@ -44,12 +27,29 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
         let body = &model.bodies[i];
         debug_assert_eq!(body.parent, i.checked_sub(1));
         ici = ici.add(&body.inertia);
-        let f = inertia_times_joint(&ici, body.prismatic);
-        data.m[(i, i)] = joint_force(&f, body.prismatic) + model.armature[i];
-        // I^c_i S_i and S_i in base coordinates.
+        // I^c_i S_i and S_i in base coordinates; the zero entries of the local I^c_i S_i are
+        // skipped explicitly (the compiler may not drop a product by 0.0).
         let r = &data.body_rot[i];
         let o = &data.body_pos[i];
-        let fw = f.in_parent(r, o);
+        let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+        let h = &ici.h;
+        let (n_w, f_w, mii) = if body.prismatic {
+            // n = (h_y, −h_x, 0), f = (0, 0, m).
+            (c0 * h.y - c1 * h.x, c2 * ici.m, ici.m)
+        } else {
+            // n = Ī e_z, f = (−h_y, h_x, 0).
+            let iz = ici.i.column(2);
+            (
+                c0 * iz[0] + c1 * iz[1] + c2 * iz[2],
+                c1 * h.x - c0 * h.y,
+                iz[2],
+            )
+        };
+        data.m[(i, i)] = mii + model.armature[i];
+        let fw = Force {
+            n: n_w + o.cross(&f_w),
+            f: f_w,
+        };
         data.f[i] = fw;
         let z = r.column(2).into_owned();
         data.a[i] = if body.prismatic {

@@ -26,6 +26,13 @@ impl WindowStat {
         self.samples += 1;
     }
 
+    /// Adds the samples of `other` (a later, disjoint span).
+    fn merge(&mut self, other: &WindowStat) {
+        self.max = self.max.max(other.max);
+        self.sum_sq += other.sum_sq;
+        self.samples += other.samples;
+    }
+
     fn finish(&mut self) {
         self.rms = if self.samples > 0 {
             (self.sum_sq / self.samples as f64).sqrt()
@@ -89,6 +96,8 @@ pub struct Metrics {
     pub saturated_time: Vec<f64>,
     /// The saturation limits in force [N·m], if any.
     pub saturation_limit: Option<Vec<f64>>,
+    #[serde(skip)]
+    finished: bool,
 }
 
 impl Metrics {
@@ -144,19 +153,31 @@ impl Metrics {
             sigma_min_time: 0.0,
             saturated_time: vec![0.0; n],
             saturation_limit: None,
+            finished: false,
         }
     }
 
-    /// Fills the RMS values from the sums (once, at the end of a run).
+    /// Turns the per-span sums into the "after t ≥ w" statistics and fills the RMS values.
+    /// Called once, at the end of a run (a second call changes nothing).
     pub fn finish(&mut self) {
+        if self.finished {
+            return;
+        }
+        self.finished = true;
         self.e_d_norm.whole.finish();
-        for w in self
-            .e_d_norm
-            .after
-            .iter_mut()
-            .chain(self.e_q_dot.iter_mut().flat_map(|v| v.after.iter_mut()))
+        // While running, after[k] holds only the samples in [WINDOWS[k], WINDOWS[k + 1]): one
+        // update per sample instead of one per window. The windows nest, so suffix sums give
+        // the statistics over t ≥ WINDOWS[k].
+        for after in std::iter::once(&mut self.e_d_norm.after)
+            .chain(self.e_q_dot.iter_mut().map(|v| &mut v.after))
         {
-            w.finish();
+            for k in (0..after.len().saturating_sub(1)).rev() {
+                let later = after[k + 1];
+                after[k].merge(&later);
+            }
+            for w in after.iter_mut() {
+                w.finish();
+            }
         }
     }
 
@@ -172,10 +193,12 @@ impl Metrics {
         q: &[f64],
         sigma_min: f64,
     ) {
+        // The span [WINDOWS[k], WINDOWS[k + 1]) this sample falls in, if any (see `finish`).
+        let span = WINDOWS.iter().rposition(|&w| t >= w);
         let m = &mut self.e_d_norm;
         m.whole.add(e_d_norm);
-        for w in m.after.iter_mut().filter(|w| t >= w.from) {
-            w.add(e_d_norm);
+        if let Some(k) = span {
+            m.after[k].add(e_d_norm);
         }
         if e_d_norm > m.peak {
             m.peak = e_d_norm;
@@ -183,8 +206,8 @@ impl Metrics {
         }
         for (v, &e) in self.e_q_dot.iter_mut().zip(e_q_dot) {
             v.max_abs = v.max_abs.max(e.abs());
-            for w in v.after.iter_mut().filter(|w| t >= w.from) {
-                w.add(e.abs());
+            if let Some(k) = span {
+                v.after[k].add(e.abs());
             }
             if e.abs() > v.bound {
                 v.last_exceeded = Some(t);
@@ -207,5 +230,48 @@ impl Metrics {
             self.sigma_min = sigma_min;
             self.sigma_min_time = t;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn window_statistics_equal_a_direct_computation() {
+        let mut m = Metrics::new(&[0.04], &[Some(39.0)], &[Some(105.0)], &[(None, None)]);
+        let samples: Vec<(f64, f64, f64)> = (0..=7000)
+            .map(|i| {
+                let t = i as f64 * 1e-3;
+                (
+                    t,
+                    (3.0 * t).sin().abs() * 1e-3 + 1e-4 / (1.0 + t),
+                    0.05 * (7.0 * t).cos(),
+                )
+            })
+            .collect();
+        for &(t, e, v) in &samples {
+            m.add(t, e, &[v], 0.0, 1.0, &[0.0], &[0.0], 1.0);
+        }
+        m.finish();
+        m.finish();
+        for (k, &from) in WINDOWS.iter().enumerate() {
+            let sel: Vec<&(f64, f64, f64)> = samples.iter().filter(|s| s.0 >= from).collect();
+            let max = sel.iter().map(|s| s.1).fold(0.0, f64::max);
+            let rms = (sel.iter().map(|s| s.1 * s.1).sum::<f64>() / sel.len() as f64).sqrt();
+            let w = m.e_d_norm.after[k];
+            assert_eq!(w.from, from);
+            assert_eq!(w.samples as usize, sel.len());
+            assert_eq!(w.max, max);
+            assert!((w.rms - rms).abs() < 1e-15, "{} vs {rms}", w.rms);
+            let vmax = sel.iter().map(|s| s.2.abs()).fold(0.0, f64::max);
+            assert_eq!(m.e_q_dot[0].after[k].max, vmax);
+        }
+        let whole = (samples.iter().map(|s| s.1 * s.1).sum::<f64>() / samples.len() as f64).sqrt();
+        assert!((m.e_d_norm.whole.rms - whole).abs() < 1e-15);
+        assert_eq!(
+            m.e_q_dot[0].last_exceeded,
+            Some(samples.iter().rev().find(|s| s.2.abs() > 0.04).unwrap().0)
+        );
     }
 }

@@ -213,12 +213,15 @@ impl ClosedLoop {
         let nle = &pd.nle;
         let kd = &self.cascade.dynamic.k_d;
         let kp = &self.cascade.dynamic.k_p;
+        // b = M·q̇ₖ first (column-major gemv), then the explicit terms.
+        self.b.gemv(
+            1.0,
+            &self.a,
+            &nalgebra::DVectorView::from_slice(&x[l.q_dot()], n),
+            0.0,
+        );
         for i in 0..n {
             let q_dot = x[n + i];
-            let mut mq = 0.0;
-            for j in 0..n {
-                mq += self.a[(i, j)] * x[n + j];
-            }
             let (mut rhs, mut diag) = if self.saturated & (1 << i.min(63)) != 0 {
                 (self.u_applied[i], 0.0)
             } else {
@@ -233,7 +236,7 @@ impl ClosedLoop {
                 rhs += -fr.torque(i, q_dot) + slope * q_dot;
                 diag += slope;
             }
-            self.b[i] = mq + h * (-nle[i] + rhs);
+            self.b[i] += h * (-nle[i] + rhs);
             self.a[(i, i)] += h * diag;
         }
         if !solve_spd(&mut self.a, &mut self.b) {

@@ -164,6 +164,10 @@ impl Metrics {
             return;
         }
         self.finished = true;
+        for r in self.torque.iter_mut().chain(self.joints.iter_mut()) {
+            r.within = r.lower_limit.is_none_or(|lo| r.min >= lo)
+                && r.upper_limit.is_none_or(|hi| r.max <= hi);
+        }
         self.e_d_norm.whole.finish();
         // While running, after[k] holds only the samples in [WINDOWS[k], WINDOWS[k + 1]): one
         // update per sample instead of one per window. The windows nest, so suffix sums give
@@ -223,8 +227,6 @@ impl Metrics {
         {
             r.min = r.min.min(x);
             r.max = r.max.max(x);
-            r.within &=
-                r.lower_limit.is_none_or(|lo| x >= lo) && r.upper_limit.is_none_or(|hi| x <= hi);
         }
         if sigma_min < self.sigma_min {
             self.sigma_min = sigma_min;

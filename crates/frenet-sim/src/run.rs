@@ -50,11 +50,11 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
     let joint_limits: Vec<(Option<f64>, Option<f64>)> =
         joints.iter().map(|j| (j.lower, j.upper)).collect();
     // The torque beyond which the model is no longer believed: a multiple of the hard limit.
-    let torque_stop: Vec<Option<f64>> = (0..n)
+    let torque_stop: Vec<f64> = (0..n)
         .map(|i| {
             torque_hard[i]
                 .or(torque_limits[i])
-                .map(|l| l * scenario.limits.torque_factor)
+                .map_or(f64::INFINITY, |l| l * scenario.limits.torque_factor)
         })
         .collect();
     let n_samples = (scenario.duration / scenario.every).round() as usize;
@@ -62,7 +62,10 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
         scenario,
         recorder: Recorder::new(n, n_samples + 1, record),
         metrics: Metrics::new(&bounds, &torque_limits, &torque_hard, &joint_limits),
-        joint_limits,
+        joint_bounds: joint_limits
+            .iter()
+            .map(|&(lo, hi)| (lo.unwrap_or(f64::NEG_INFINITY), hi.unwrap_or(f64::INFINITY)))
+            .collect(),
         torque_stop,
         s_end: cl.path.domain().s_end,
         samples: 0,
@@ -252,8 +255,10 @@ struct Runner<'a> {
     scenario: &'a Scenario,
     recorder: Recorder,
     metrics: Metrics,
-    joint_limits: Vec<(Option<f64>, Option<f64>)>,
-    torque_stop: Vec<Option<f64>>,
+    /// Joint position limits, ±∞ where there is none.
+    joint_bounds: Vec<(f64, f64)>,
+    /// |u_i| beyond which the model is no longer believed [N·m] (∞ without a limit).
+    torque_stop: Vec<f64>,
     s_end: f64,
     samples: u64,
     progress_every: usize,
@@ -372,17 +377,11 @@ impl Runner<'_> {
             );
         }
         if self.scenario.limits.stop_at_joint_limits {
-            for (i, &q) in x[l.q()].iter().enumerate() {
-                let (lo, hi) = self.joint_limits[i];
-                if lo.is_some_and(|lo| q < lo) || hi.is_some_and(|hi| q > hi) {
+            for (i, (&q, &(lo, hi))) in x[l.q()].iter().zip(&self.joint_bounds).enumerate() {
+                if q < lo || q > hi {
                     return stop(
                         TerminationKind::JointLimit,
-                        format!(
-                            "q{} = {q:.5} rad is outside [{}, {}]",
-                            i + 1,
-                            lo.unwrap_or(f64::NEG_INFINITY),
-                            hi.unwrap_or(f64::INFINITY)
-                        ),
+                        format!("q{} = {q:.5} rad is outside [{lo}, {hi}]", i + 1),
                     );
                 }
             }
@@ -418,22 +417,25 @@ impl Runner<'_> {
                 ),
             );
         }
-        for (i, &u) in o.u.iter().enumerate() {
+        // One comparison per joint on the fast path (NaN fails `<=` too); the cause is sorted
+        // out only when it fails.
+        if let Some(i) =
+            o.u.iter()
+                .zip(&self.torque_stop)
+                .position(|(u, l)| !(u.abs() <= *l))
+        {
+            let (u, limit) = (o.u[i], self.torque_stop[i]);
             if !u.is_finite() {
                 return stop(TerminationKind::NonFinite, format!("u{} is {u}", i + 1));
             }
-            if let Some(limit) = self.torque_stop[i]
-                && u.abs() > limit
-            {
-                return stop(
-                    TerminationKind::TorqueLimit,
-                    format!(
-                        "|u{}| = {:.4e} N·m exceeds {limit} N·m (torque_factor × hard limit)",
-                        i + 1,
-                        u.abs()
-                    ),
-                );
-            }
+            return stop(
+                TerminationKind::TorqueLimit,
+                format!(
+                    "|u{}| = {:.4e} N·m exceeds {limit} N·m (torque_factor × hard limit)",
+                    i + 1,
+                    u.abs()
+                ),
+            );
         }
         None
     }

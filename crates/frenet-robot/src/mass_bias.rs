@@ -33,12 +33,12 @@ pub fn mass_matrix_and_bias(model: &Model, data: &mut Data, q: &[f64], v: &[f64]
     if !data.kinematics_at(q) {
         forward_kinematics(model, data, q);
     }
-    mass_and_bias_after_fk::<true>(model, data, v);
+    mass_and_bias_after_fk(model, data, v);
 }
 
-/// M (and n if `BIAS`) from the placements in `data` (which must be those at the q wanted).
+/// M and n from the placements in `data` (which must be those at the q wanted).
 #[inline(always)]
-pub(crate) fn mass_and_bias_after_fk<const BIAS: bool>(model: &Model, data: &mut Data, v: &[f64]) {
+fn mass_and_bias_after_fk(model: &Model, data: &mut Data, v: &[f64]) {
     let n = model.nq();
     // Forward: base-frame inertias, joint subspaces, velocities, bias accelerations, forces.
     let mut vp = Motion::default();
@@ -69,9 +69,6 @@ pub(crate) fn mass_and_bias_after_fk<const BIAS: bool>(model: &Model, data: &mut
         let iw = body.inertia.in_parent(r, o);
         *ic = iw;
         *s = si;
-        if !BIAS {
-            continue;
-        }
         let sq = Motion {
             w: si.w * qd,
             v: si.v * qd,
@@ -95,10 +92,8 @@ pub(crate) fn mass_and_bias_after_fk<const BIAS: bool>(model: &Model, data: &mut
     for i in (0..n).rev() {
         icc = icc.add(&data.ic[i]);
         let si = data.s[i];
-        if BIAS {
-            fc += data.f[i];
-            data.nle[i] = si.dot(&fc);
-        }
+        fc += data.f[i];
+        data.nle[i] = si.dot(&fc);
         let fi = icc.mul_motion(&si);
         fill_column(&mut data.m, &data.s[..=i], &fi, model.armature[i]);
     }

@@ -187,18 +187,18 @@ fn load_log(file: &Path, scenario: Option<&Scenario>) -> anyhow::Result<Input> {
             put(v);
         }
     }
-    let mut names: Vec<String> = ["t", "s", "s_dot", "e_d1", "e_d2", "e_d3", "e_d_norm"]
-        .iter()
-        .map(|s| s.to_string())
+    // The run's column names, less what a log cannot give (the controller's states e_q, K and
+    // ‖E‖, and the applied torque), in the order the values were pushed above.
+    let names: Vec<String> = frenet_sim::recorder::columns(n)
+        .into_iter()
+        .filter(|c| {
+            !(c.starts_with("e_q") && !c.starts_with("e_q_dot"))
+                && c != "E_norm"
+                && c != "K"
+                && !c.starts_with("u_applied")
+        })
         .collect();
-    for prefix in ["q", "q_dot", "q_dot_ref", "e_q_dot", "u"] {
-        names.extend((1..=n).map(|i| format!("{prefix}{i}")));
-    }
-    names.extend(
-        ["p_x", "p_y", "p_z", "r_x", "r_y", "r_z", "sigma_min"]
-            .iter()
-            .map(|s| s.to_string()),
-    );
+    debug_assert_eq!(names.len(), cols.len());
     for (name, c) in names.into_iter().zip(cols) {
         if c.iter().all(|v| v.is_nan()) {
             continue; // no torques in the log

@@ -3,21 +3,10 @@
 
 use frenet_sim::integrators::OdeSystem;
 use frenet_sim::integrators::rk4::Rk4;
-use frenet_sim::scenario::PAPER_HELIX_TOML;
 use frenet_sim::{ClosedLoop, Scenario, TerminationKind, simulate};
 
-fn scenario(edit: &[(&str, &str)]) -> Scenario {
-    let mut text = PAPER_HELIX_TOML.to_string();
-    for (from, to) in edit {
-        assert!(text.contains(from), "{from}");
-        text = text.replacen(from, to, 1);
-    }
-    Scenario::from_toml(&text, "test.toml", "test", None).unwrap()
-}
-
-fn column(r: &frenet_sim::RunResult, name: &str) -> Vec<f64> {
-    r.recorder.column(r.recorder.index(name).unwrap()).collect()
-}
+mod common;
+use common::{column, scenario};
 
 #[test]
 fn kinematic_only_loop_decays_as_eq_15_on_the_gen3() {

@@ -1,0 +1,19 @@
+//! Helpers shared by the closed-loop test files.
+
+use frenet_sim::scenario::PAPER_HELIX_TOML;
+use frenet_sim::{RunResult, Scenario};
+
+/// The paper's scenario with text replacements applied (each must match).
+pub fn scenario(edit: &[(&str, &str)]) -> Scenario {
+    let mut text = PAPER_HELIX_TOML.to_string();
+    for (from, to) in edit {
+        assert!(text.contains(from), "{from}");
+        text = text.replacen(from, to, 1);
+    }
+    Scenario::from_toml(&text, "test.toml", "test", None).unwrap()
+}
+
+/// A recorded column by name.
+pub fn column(r: &RunResult, name: &str) -> Vec<f64> {
+    r.recorder.column(r.recorder.index(name).unwrap()).collect()
+}

@@ -192,10 +192,8 @@ fn load_log(file: &Path, scenario: Option<&Scenario>) -> anyhow::Result<Input> {
     let names: Vec<String> = frenet_sim::recorder::columns(n)
         .into_iter()
         .filter(|c| {
-            !(c.starts_with("e_q") && !c.starts_with("e_q_dot"))
-                && c != "E_norm"
-                && c != "K"
-                && !c.starts_with("u_applied")
+            let controller_state = c.starts_with("e_q") && !c.starts_with("e_q_dot");
+            !controller_state && c != "E_norm" && c != "K" && !c.starts_with("u_applied")
         })
         .collect();
     debug_assert_eq!(names.len(), cols.len());

@@ -3,6 +3,7 @@
 use nalgebra::DMatrix;
 
 use crate::data::Data;
+use crate::fixed::with_known_len;
 use crate::kinematics::{update_local, update_world};
 use crate::math::Vec3;
 use crate::model::Model;
@@ -15,22 +16,40 @@ use crate::spatial::{Force, Inertia, Motion};
 /// Both triangles of `data.m` are filled; also returned. Fills the placements of `data` as
 /// [`crate::forward_kinematics`] does.
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
+    debug_assert_eq!(q.len(), model.nq());
+    with_known_len(
+        model.nq(),
+        #[inline(always)]
+        |n| crba_n(model, data, &q[..n], n),
+    );
+    &data.m
+}
+
+/// [`crba`] for the `n` = [`Model::nq`] bodies.
+#[inline(always)]
+fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
     update_local(model, data, q);
-    update_world(model, data);
+    update_world(model, data, n);
     data.stamp_kinematics(q);
-    let n = model.nq();
+    // Slices of length n: with n a constant (see `crate::fixed`) the indexing is check-free.
+    let bodies = &model.bodies[..n];
+    let armature = &model.armature[..n];
+    let (body_rot, body_pos) = (&data.body_rot[..n], &data.body_pos[..n]);
+    let (local_rot, local_pos) = (&data.local_rot[..n], &data.local_pos[..n]);
+    let (f, a) = (&mut data.f[..n], &mut data.a[..n]);
+    let m = &mut data.m.as_mut_slice()[..n * n];
     // The model is a serial chain (body i − 1 is the parent of body i), so the composite
     // inertia is a running value (kept in registers, not re-read from memory) and the loops
     // below write every entry of M.
     let mut ici = Inertia::default();
     for i in (0..n).rev() {
-        let body = &model.bodies[i];
+        let body = &bodies[i];
         debug_assert_eq!(body.parent, i.checked_sub(1));
         ici = ici.add(&body.inertia);
         // I^c_i S_i and S_i in base coordinates; the zero entries of the local I^c_i S_i are
         // skipped explicitly (the compiler may not drop a product by 0.0).
-        let r = &data.body_rot[i];
-        let o = &data.body_pos[i];
+        let r = &body_rot[i];
+        let o = &body_pos[i];
         let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
         let h = &ici.h;
         let (n_w, f_w, mii) = if body.prismatic {
@@ -45,14 +64,14 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
                 iz[2],
             )
         };
-        data.m[(i, i)] = mii + model.armature[i];
-        let fw = Force {
+        // Column-major storage: entry (j, i) at i·n + j.
+        m[i * n + i] = mii + armature[i];
+        f[i] = Force {
             n: n_w + o.cross(&f_w),
             f: f_w,
         };
-        data.f[i] = fw;
         let z = r.column(2).into_owned();
-        data.a[i] = if body.prismatic {
+        a[i] = if body.prismatic {
             Motion {
                 w: Vec3::zeros(),
                 v: z,
@@ -64,16 +83,15 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
             }
         };
         if i > 0 {
-            ici = ici.in_parent(&data.local_rot[i], &data.local_pos[i]);
+            ici = ici.in_parent(&local_rot[i], &local_pos[i]);
         }
     }
     for i in 0..n {
-        let fw = data.f[i];
+        let fw = f[i];
         for j in 0..i {
-            let mji = data.a[j].dot(&fw);
-            data.m[(j, i)] = mji;
-            data.m[(i, j)] = mji;
+            let mji = a[j].dot(&fw);
+            m[i * n + j] = mji;
+            m[j * n + i] = mji;
         }
     }
-    &data.m
 }

@@ -44,30 +44,31 @@ pub(crate) fn rot_times_rz(r: &Mat3, s: f64, c: f64) -> Mat3 {
 #[inline(always)]
 pub(crate) fn update_local(model: &Model, data: &mut Data, q: &[f64]) {
     debug_assert_eq!(q.len(), model.nq());
-    crate::math::sin_cos_into(q, &mut data.sn, &mut data.cs);
-    let it = model
-        .bodies
+    let n = q.len();
+    let (sn, cs) = (&mut data.sn[..n], &mut data.cs[..n]);
+    crate::math::sin_cos_into(q, sn, cs);
+    let it = model.bodies[..n]
         .iter()
         .zip(q)
-        .zip(data.sn.iter().zip(&data.cs))
-        .zip(data.local_rot.iter_mut().zip(&mut data.local_pos));
+        .zip(sn.iter().zip(cs.iter()))
+        .zip(data.local_rot[..n].iter_mut().zip(&mut data.local_pos[..n]));
     for (((body, &qi), (&s, &c)), (lr, lp)) in it {
         (*lr, *lp) = joint_placement_sc(body, qi, s, c);
     }
 }
 
-/// Composes the joint placements into `base_from_body` (after [`update_local`]). The chain is
+/// Composes the joint placements of the first `n` bodies (all of them) into `base_from_body`
+/// (after [`update_local`]). The chain is
 /// serial (body i − 1 is the parent of body i): the running placement stays in registers
 /// instead of being read back from the store of the previous iteration.
 #[inline(always)]
-pub(crate) fn update_world(model: &Model, data: &mut Data) {
+pub(crate) fn update_world(model: &Model, data: &mut Data, n: usize) {
     let mut rw = Mat3::identity();
     let mut pw = Vec3::zeros();
-    let it = model
-        .bodies
+    let it = model.bodies[..n]
         .iter()
-        .zip(data.local_rot.iter().zip(&data.local_pos))
-        .zip(data.body_rot.iter_mut().zip(&mut data.body_pos));
+        .zip(data.local_rot[..n].iter().zip(&data.local_pos[..n]))
+        .zip(data.body_rot[..n].iter_mut().zip(&mut data.body_pos[..n]));
     for (i, ((body, (r, p)), (bo, po))) in it.enumerate() {
         debug_assert_eq!(body.parent, i.checked_sub(1));
         if i == 0 {
@@ -87,7 +88,7 @@ pub(crate) fn update_world(model: &Model, data: &mut Data) {
 /// [`frame_position`] and [`frame_rotation`]; p = k(q), eq. (5).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     update_local(model, data, q);
-    update_world(model, data);
+    update_world(model, data, q.len());
     data.stamp_kinematics(q);
 }
 

@@ -32,6 +32,7 @@ pub mod crba;
 pub mod data;
 pub mod energy;
 pub mod error;
+pub(crate) mod fixed;
 pub mod forward_dynamics;
 pub mod jacobian;
 pub mod kinematics;

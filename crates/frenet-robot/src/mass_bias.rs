@@ -10,9 +10,8 @@
 //! f_i = I_i a_i + v_i ×* I_i v_i, n_i = S_iᵀ Σ_{k≥i} f_k,
 //! I^c_i = Σ_{k≥i} I_k, M_ji = S_jᵀ I^c_i S_i (j ≤ i, the model is a serial chain).
 
-use nalgebra::DMatrix;
-
 use crate::data::Data;
+use crate::fixed::with_known_len;
 use crate::kinematics::forward_kinematics;
 use crate::math::Vec3;
 use crate::model::Model;
@@ -33,27 +32,42 @@ pub fn mass_matrix_and_bias(model: &Model, data: &mut Data, q: &[f64], v: &[f64]
     if !data.kinematics_at(q) {
         forward_kinematics(model, data, q);
     }
-    mass_and_bias_after_fk(model, data, v);
+    with_known_len(
+        model.nq(),
+        #[inline(always)]
+        |n| mass_and_bias_after_fk::<true>(model, data, &v[..n], n),
+    );
 }
 
-/// M and n from the placements in `data` (which must be those at the q wanted).
+/// M, and n if `BIAS` (from the velocities `v`, ignored otherwise), from the placements in
+/// `data` (which must be those at the q wanted), for the `n` = [`Model::nq`] bodies. Without
+/// the bias this is the composite-rigid-body algorithm of [`crate::crba`].
 #[inline(always)]
-fn mass_and_bias_after_fk(model: &Model, data: &mut Data, v: &[f64]) {
-    let n = model.nq();
+pub(crate) fn mass_and_bias_after_fk<const BIAS: bool>(
+    model: &Model,
+    data: &mut Data,
+    v: &[f64],
+    n: usize,
+) {
+    // Slices of length n: with n a constant (see `crate::fixed`) the indexing is check-free.
+    let bodies = &model.bodies[..n];
+    let armature = &model.armature[..n];
+    let (body_rot, body_pos) = (&data.body_rot[..n], &data.body_pos[..n]);
+    let (ic, s, f) = (&mut data.ic[..n], &mut data.s[..n], &mut data.f[..n]);
+    let nle = &mut data.nle.as_mut_slice()[..n];
+    let m = &mut data.m.as_mut_slice()[..n * n];
     // Forward: base-frame inertias, joint subspaces, velocities, bias accelerations, forces.
+    // The base-frame inertias of different bodies are independent of each other (no chain of
+    // transforms through the composite inertia), which keeps the pipelines full.
     let mut vp = Motion::default();
     let mut ap = Motion {
         w: Vec3::zeros(),
         v: -model.gravity,
     };
-    let fwd = model
-        .bodies
-        .iter()
-        .zip(v)
-        .zip(data.body_rot.iter().zip(&data.body_pos))
-        .zip(data.ic.iter_mut().zip(data.s.iter_mut()).zip(&mut data.f));
-    for (i, (((body, &qd), (r, o)), ((ic, s), f))) in fwd.enumerate() {
+    for i in 0..n {
+        let body = &bodies[i];
         debug_assert_eq!(body.parent, i.checked_sub(1));
+        let (r, o) = (&body_rot[i], &body_pos[i]);
         let z = r.column(2).into_owned();
         let si = if body.prismatic {
             Motion {
@@ -67,47 +81,45 @@ fn mass_and_bias_after_fk(model: &Model, data: &mut Data, v: &[f64]) {
             }
         };
         let iw = body.inertia.in_parent(r, o);
-        *ic = iw;
-        *s = si;
-        let sq = Motion {
-            w: si.w * qd,
-            v: si.v * qd,
-        };
-        let ai = Motion {
-            w: ap.w + vp.w.cross(&sq.w),
-            v: ap.v + vp.v.cross(&sq.w) + vp.w.cross(&sq.v),
-        };
-        let vi = Motion {
-            w: vp.w + sq.w,
-            v: vp.v + sq.v,
-        };
-        let h = iw.mul_motion(&vi);
-        *f = iw.mul_motion(&ai) + vi.cross_force(&h);
-        vp = vi;
-        ap = ai;
+        ic[i] = iw;
+        s[i] = si;
+        if BIAS {
+            let qd = v[i];
+            let sq = Motion {
+                w: si.w * qd,
+                v: si.v * qd,
+            };
+            let ai = Motion {
+                w: ap.w + vp.w.cross(&sq.w),
+                v: ap.v + vp.v.cross(&sq.w) + vp.w.cross(&sq.v),
+            };
+            let vi = Motion {
+                w: vp.w + sq.w,
+                v: vp.v + sq.v,
+            };
+            let h = iw.mul_motion(&vi);
+            f[i] = iw.mul_motion(&ai) + vi.cross_force(&h);
+            vp = vi;
+            ap = ai;
+        }
     }
     // Backward: subtree forces and composite inertias; n_i and column i of M.
     let mut fc = Force::default();
     let mut icc = Inertia::default();
     for i in (0..n).rev() {
-        icc = icc.add(&data.ic[i]);
-        let si = data.s[i];
-        fc += data.f[i];
-        data.nle[i] = si.dot(&fc);
+        icc = icc.add(&ic[i]);
+        let si = s[i];
+        if BIAS {
+            fc += f[i];
+            nle[i] = si.dot(&fc);
+        }
         let fi = icc.mul_motion(&si);
-        fill_column(&mut data.m, &data.s[..=i], &fi, model.armature[i]);
+        // Column and row i of M (column-major: entry (j, i) at i·n + j): M_ji = S_jᵀ F_i.
+        for j in 0..i {
+            let mji = s[j].dot(&fi);
+            m[i * n + j] = mji;
+            m[j * n + i] = mji;
+        }
+        m[i * n + i] = si.dot(&fi) + armature[i];
     }
-}
-
-/// Column and row i = `s.len() − 1` of M: M_ji = M_ij = S_jᵀ F_i, plus the armature on the
-/// diagonal.
-#[inline(always)]
-fn fill_column(m: &mut DMatrix<f64>, s: &[Motion], fi: &Force, armature: f64) {
-    let i = s.len() - 1;
-    for (j, sj) in s.iter().enumerate() {
-        let mji = sj.dot(fi);
-        m[(j, i)] = mji;
-        m[(i, j)] = mji;
-    }
-    m[(i, i)] += armature;
 }

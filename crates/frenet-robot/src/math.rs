@@ -65,58 +65,51 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= 1e5 {
         return x.sin_cos();
     }
-    // k = round(x · 2/π) by the 1.5·2⁵² trick (no libm call on baseline x86-64).
-    const SHIFT: f64 = 6755399441055744.0;
-    let kf = (x * core::f64::consts::FRAC_2_PI + SHIFT) - SHIFT;
-    let r = ((x - kf * PIO2_HI) - kf * PIO2_MID) - kf * PIO2_LO;
-    let r2 = r * r;
-    // sin r = r (1 − r²/3! + r⁴/5! − …), cos r = 1 − r²/2! + r⁴/4! − …
-    let s = r
-        * (1.0
-            + r2 * (-1.0 / 6.0
-                + r2 * (1.0 / 120.0
-                    + r2 * (-1.0 / 5040.0
-                        + r2 * (1.0 / 362880.0
-                            + r2 * (-1.0 / 39916800.0
-                                + r2 * (1.0 / 6227020800.0
-                                    + r2 * (-1.0 / 1307674368000.0
-                                        + r2 * (1.0 / 355687428096000.0)))))))));
-    let c = 1.0
-        + r2 * (-0.5
-            + r2 * (1.0 / 24.0
-                + r2 * (-1.0 / 720.0
-                    + r2 * (1.0 / 40320.0
-                        + r2 * (-1.0 / 3628800.0
-                            + r2 * (1.0 / 479001600.0
-                                + r2 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0))))))));
-    match (kf as i64) & 3 {
-        0 => (s, c),
-        1 => (c, -s),
-        2 => (-s, -c),
-        _ => (-c, s),
-    }
+    let (s, c) = sin_cos_lanes([x]);
+    (s[0], c[0])
 }
 
-/// [`sin_cos`] of every `q[i]` into `s[i]`, `c[i]` (bitwise the same values), written without
-/// branches so that the loop vectorizes: the quadrant k mod 4 is read from the low mantissa bits
-/// of `x · 2/π + 1.5·2⁵²` and applied by bit selects and sign flips.
+/// [`sin_cos`] of every `q[i]` into `s[i]`, `c[i]` (bitwise the same values), two joints at a
+/// time (one SSE2 register per quantity, see [`sin_cos_lanes`]).
 #[inline(always)]
 pub(crate) fn sin_cos_into(q: &[f64], s: &mut [f64], c: &mut [f64]) {
-    const SHIFT: f64 = 6755399441055744.0;
-    const SIGN: u64 = 1 << 63;
+    debug_assert!(s.len() == q.len() && c.len() == q.len());
     if q.iter().any(|x| x.is_nan() || x.abs() >= 1e5) {
         for ((x, s), c) in q.iter().zip(s).zip(c) {
             (*s, *c) = sin_cos(*x);
         }
         return;
     }
-    for ((&x, so), co) in q.iter().zip(s).zip(c) {
+    let pairs = q.len() / 2;
+    for p in 0..pairs {
+        let (sv, cv) = sin_cos_lanes([q[2 * p], q[2 * p + 1]]);
+        s[2 * p..2 * p + 2].copy_from_slice(&sv);
+        c[2 * p..2 * p + 2].copy_from_slice(&cv);
+    }
+    if q.len() % 2 == 1 {
+        let last = q.len() - 1;
+        let (sv, cv) = sin_cos_lanes([q[last]]);
+        (s[last], c[last]) = (sv[0], cv[0]);
+    }
+}
+
+/// The kernel of [`sin_cos`] on `L` arguments (|x| < 1e5, not NaN), lane by lane without
+/// branches so that L = 2 becomes packed arithmetic: the quadrant k mod 4 is read from the low
+/// mantissa bits of `x · 2/π + 1.5·2⁵²` and applied by bit selects and sign flips.
+#[inline(always)]
+fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L]) {
+    const SHIFT: f64 = 6755399441055744.0;
+    const SIGN: u64 = 1 << 63;
+    let (mut so, mut co) = ([0.0; L], [0.0; L]);
+    for l in 0..L {
+        let x = x[l];
         let t = x * core::f64::consts::FRAC_2_PI + SHIFT;
         let kf = t - SHIFT;
         // t = 1.5·2⁵² + k exactly, so its two lowest mantissa bits are k mod 4.
         let k = t.to_bits();
         let r = ((x - kf * PIO2_HI) - kf * PIO2_MID) - kf * PIO2_LO;
         let r2 = r * r;
+        // sin r = r (1 − r²/3! + r⁴/5! − …), cos r = 1 − r²/2! + r⁴/4! − …
         let sr = r
             * (1.0
                 + r2 * (-1.0 / 6.0
@@ -141,9 +134,10 @@ pub(crate) fn sin_cos_into(q: &[f64], s: &mut [f64], c: &mut [f64]) {
         let (sb, cb) = (sr.to_bits(), cr.to_bits());
         let sv = (cb & odd) | (sb & !odd);
         let cv = (sb & odd) | (cb & !odd);
-        *so = f64::from_bits(sv ^ ((k << 62) & SIGN));
-        *co = f64::from_bits(cv ^ ((k.wrapping_add(1) << 62) & SIGN));
+        so[l] = f64::from_bits(sv ^ ((k << 62) & SIGN));
+        co[l] = f64::from_bits(cv ^ ((k.wrapping_add(1) << 62) & SIGN));
     }
+    (so, co)
 }
 
 /// `a · b` for 3×3 matrices, written out (nalgebra's generic product is not always inlined).

@@ -103,8 +103,9 @@ impl Cascade {
     /// One full tick: eqs. (9)–(18). Allocation-free.
     pub fn tick(&self, input: &CascadeInput<'_>, out: &mut CascadeOutput) {
         self.kinematic_into(input, out);
-        for i in 0..out.e_q_dot.len() {
-            out.e_q_dot[i] = input.q_dot[i] - out.q_dot_ref[i];
+        let e_q_dot = out.e_q_dot.as_mut_slice().iter_mut();
+        for ((e, &qd), &qr) in e_q_dot.zip(input.q_dot).zip(out.q_dot_ref.as_slice()) {
+            *e = qd - qr;
         }
         let (e_norm, k_dot) =
             self.dynamic

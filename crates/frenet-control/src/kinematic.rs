@@ -74,10 +74,17 @@ impl KinematicController {
     ) -> KinematicReport {
         let l = &pc.l;
         let e_d = pc.d - d_d;
-        let mut a = Mat3::zeros();
-        for col in l.column_iter() {
-            a += col * col.transpose();
+        // A = L Lᵀ = Σ_j l_j l_jᵀ: its six distinct entries, column by column.
+        let [mut xx, mut xy, mut xz, mut yy, mut yz, mut zz] = [0.0; 6];
+        for c in l.as_slice().chunks_exact(3) {
+            xx += c[0] * c[0];
+            xy += c[0] * c[1];
+            xz += c[0] * c[2];
+            yy += c[1] * c[1];
+            yz += c[1] * c[2];
+            zz += c[2] * c[2];
         }
+        let mut a = Mat3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
         let sigma_min = sym3::min_eigenvalue(&a).max(0.0).sqrt();
         let mut mu2 = 0.0;
         if let Some(dls) = &self.damping
@@ -98,7 +105,12 @@ impl KinematicController {
         // v = ḋ_d − K_k e_d − F; q̇_ref = Lᵀ (LLᵀ)⁻¹ v, eq. (14).
         let v = d_dot_d - self.k_k.component_mul(&e_d) - pc.f;
         let w = a_inv * v;
-        l.tr_mul_to(&w, q_dot_ref);
+        // q̇_ref = Lᵀ w, column by column.
+        debug_assert_eq!(q_dot_ref.len(), l.ncols());
+        let cols = l.as_slice().chunks_exact(3);
+        for (qr, c) in q_dot_ref.as_mut_slice().iter_mut().zip(cols) {
+            *qr = c[0] * w.x + c[1] * w.y + c[2] * w.z;
+        }
         if let Some(ns) = &self.null_space {
             // z − L#(L z): the projection (I − L#L) z.
             for i in 0..scratch.len() {

@@ -26,9 +26,13 @@ impl LambdaTracking {
         e: &mut VecN,
         u: &mut VecN,
     ) -> (f64, f64) {
+        let n = e.len();
+        let (e, u) = (&mut e.as_mut_slice()[..n], &mut u.as_mut_slice()[..n]);
+        let (k_d, k_p) = (&self.k_d.as_slice()[..n], &self.k_p.as_slice()[..n]);
+        let (e_q_dot, e_q) = (&e_q_dot.as_slice()[..n], &e_q.as_slice()[..n]);
         let mut sq = 0.0;
-        for i in 0..e.len() {
-            let ei = self.k_d[i] * e_q_dot[i] + self.k_p[i] * e_q[i];
+        for i in 0..n {
+            let ei = k_d[i] * e_q_dot[i] + k_p[i] * e_q[i];
             e[i] = ei;
             u[i] = -k * ei;
             sq += ei * ei;

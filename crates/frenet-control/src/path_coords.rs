@@ -36,10 +36,14 @@ impl PathCoords {
             frame.b.dot(&delta),
         );
         // L = Sᵀ J_v, eq. (13), column by column.
-        for (j, col) in j_v.column_iter().enumerate() {
-            self.l[(0, j)] = frame.t.dot(&col);
-            self.l[(1, j)] = frame.n.dot(&col);
-            self.l[(2, j)] = frame.b.dot(&col);
+        debug_assert_eq!(self.l.ncols(), j_v.ncols());
+        // Column by column on the column-major storage (no per-entry index checks).
+        let cols = j_v.as_slice().chunks_exact(3);
+        for (lc, jc) in self.l.as_mut_slice().chunks_exact_mut(3).zip(cols) {
+            let col = Vec3::new(jc[0], jc[1], jc[2]);
+            lc[0] = frame.t.dot(&col);
+            lc[1] = frame.n.dot(&col);
+            lc[2] = frame.b.dot(&col);
         }
         // F = −(ṡ,0,0)ᵀ − ṡ·W·d, eq. (13); W·d = (−κd₂, κd₁ − τd₃, τd₂).
         let (k, t, d) = (frame.kappa, frame.tau, &self.d);

@@ -21,7 +21,8 @@ pub fn min_eigenvalue(a: &Mat3) -> f64 {
         for _ in 0..12 {
             let p = ((c2 - l) * l - c1) * l + c0;
             let dp = (2.0 * c2 - 3.0 * l) * l - c1;
-            if !(dp < 0.0) {
+            // Newton from below needs p' < 0; stop on anything else, NaN included.
+            if dp.is_nan() || dp >= 0.0 {
                 break;
             }
             let step = -p / dp;

@@ -2,8 +2,9 @@
 //! (Pinocchio's LOCAL_WORLD_ALIGNED); its linear rows are J_v = ∂k/∂q of eq. (7).
 
 use crate::data::Data;
+use crate::fixed::with_known_len;
 use crate::kinematics::{frame_position, joint_placement_sc, rot_times_rz};
-use crate::math::{Vec3, mul3};
+use crate::math::{Mat3, Vec3, mul3};
 use crate::model::{FrameId, Model};
 
 /// Fills `data.jac` (6×n) with the Jacobian of `frame`, after
@@ -52,31 +53,41 @@ fn fill_columns(model: &Model, data: &mut Data, frame: FrameId, p: &Vec3) {
 /// eq. (7)) and `data.body_rot` / `data.body_pos` as [`crate::forward_kinematics`] does.
 pub fn position_and_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: FrameId) -> Vec3 {
     debug_assert_eq!(q.len(), model.nq());
-    crate::math::sin_cos_into(q, &mut data.sn, &mut data.cs);
-    for (i, body) in model.bodies.iter().enumerate() {
-        match body.parent {
-            None => {
-                let (r, p) = joint_placement_sc(body, q[i], data.sn[i], data.cs[i]);
-                data.body_rot[i] = r;
-                data.body_pos[i] = p;
-            }
-            Some(j) => {
-                let rj = data.body_rot[j];
-                let pj = data.body_pos[j];
-                if body.prismatic {
-                    let r = mul3(&rj, &body.rot);
-                    data.body_pos[i] = pj + rj * body.trans + r.column(2) * q[i];
-                    data.body_rot[i] = r;
-                } else {
-                    let (s, c) = (data.sn[i], data.cs[i]);
-                    data.body_pos[i] = pj + rj * body.trans;
-                    data.body_rot[i] = rot_times_rz(&mul3(&rj, &body.rot), s, c);
-                }
-            }
-        }
-    }
+    with_known_len(
+        model.nq(),
+        #[inline(always)]
+        |n| placements_n(model, data, &q[..n], n),
+    );
     data.stamp_kinematics(q);
     let p = frame_position(model, data, frame);
     fill_columns(model, data, frame, &p);
     p
+}
+
+/// `base_from_body` of the `n` bodies of the chain (body i − 1 is the parent of body i), the
+/// running placement kept in registers.
+#[inline(always)]
+fn placements_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
+    let bodies = &model.bodies[..n];
+    let (sn, cs) = (&mut data.sn[..n], &mut data.cs[..n]);
+    crate::math::sin_cos_into(q, sn, cs);
+    let (body_rot, body_pos) = (&mut data.body_rot[..n], &mut data.body_pos[..n]);
+    let mut rw = Mat3::identity();
+    let mut pw = Vec3::zeros();
+    for i in 0..n {
+        let body = &bodies[i];
+        debug_assert_eq!(body.parent, i.checked_sub(1));
+        if i == 0 {
+            (rw, pw) = joint_placement_sc(body, q[i], sn[i], cs[i]);
+        } else if body.prismatic {
+            let r = mul3(&rw, &body.rot);
+            pw = pw + rw * body.trans + r.column(2) * q[i];
+            rw = r;
+        } else {
+            pw += rw * body.trans;
+            rw = rot_times_rz(&mul3(&rw, &body.rot), sn[i], cs[i]);
+        }
+        body_rot[i] = rw;
+        body_pos[i] = pw;
+    }
 }

@@ -162,10 +162,10 @@ impl ClosedLoop {
         self.s_dot = self.path.profile().s_dot(t);
         let q = &x[l.q()];
         self.p = frenet_robot::position_and_jacobian(&self.model, &mut self.data, q, self.tip);
-        for j in 0..l.n {
-            for r in 0..3 {
-                self.j_v[(r, j)] = self.data.jac[(r, j)];
-            }
+        // J_v = the first three rows of the 6×n frame Jacobian (both column-major).
+        let jac = self.data.jac.as_slice().chunks_exact(6);
+        for (jv, jc) in self.j_v.as_mut_slice().chunks_exact_mut(3).zip(jac) {
+            jv.copy_from_slice(&jc[..3]);
         }
         self.e_q.as_mut_slice().copy_from_slice(&x[l.e_q()]);
         let input = CascadeInput {

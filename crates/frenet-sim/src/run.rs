@@ -417,12 +417,12 @@ impl Runner<'_> {
                 ),
             );
         }
-        // One comparison per joint on the fast path (NaN fails `<=` too); the cause is sorted
-        // out only when it fails.
+        // One test per joint on the fast path (NaN included); the cause is sorted out only
+        // when it fails.
         if let Some(i) =
             o.u.iter()
                 .zip(&self.torque_stop)
-                .position(|(u, l)| !(u.abs() <= *l))
+                .position(|(u, l)| u.is_nan() || u.abs() > *l)
         {
             let (u, limit) = (o.u[i], self.torque_stop[i]);
             if !u.is_finite() {

@@ -56,20 +56,14 @@ pub(crate) fn mass_and_bias_after_fk<const BIAS: bool>(
     let (ic, s, f) = (&mut data.ic[..n], &mut data.s[..n], &mut data.f[..n]);
     let nle = &mut data.nle.as_mut_slice()[..n];
     let m = &mut data.m.as_mut_slice()[..n * n];
-    // Forward: base-frame inertias, joint subspaces, velocities, bias accelerations, forces.
-    // The base-frame inertias of different bodies are independent of each other (no chain of
-    // transforms through the composite inertia), which keeps the pipelines full.
-    let mut vp = Motion::default();
-    let mut ap = Motion {
-        w: Vec3::zeros(),
-        v: -model.gravity,
-    };
+    // Base-frame inertias and joint subspaces: independent per body (no chain of transforms
+    // through the composite inertia), and a small working set per pass.
     for i in 0..n {
         let body = &bodies[i];
         debug_assert_eq!(body.parent, i.checked_sub(1));
         let (r, o) = (&body_rot[i], &body_pos[i]);
         let z = r.column(2).into_owned();
-        let si = if body.prismatic {
+        s[i] = if body.prismatic {
             Motion {
                 w: Vec3::zeros(),
                 v: z,
@@ -80,27 +74,37 @@ pub(crate) fn mass_and_bias_after_fk<const BIAS: bool>(
                 v: o.cross(&z),
             }
         };
-        let iw = body.inertia.in_parent(r, o);
-        ic[i] = iw;
-        s[i] = si;
-        if BIAS {
-            let qd = v[i];
+        ic[i] = body.inertia.in_parent(r, o);
+    }
+    if BIAS {
+        // Velocities and bias accelerations (the only chain), then the body forces.
+        let (vw, aw) = (&mut data.v[..n], &mut data.a[..n]);
+        let mut vp = Motion::default();
+        let mut ap = Motion {
+            w: Vec3::zeros(),
+            v: -model.gravity,
+        };
+        for i in 0..n {
+            let (si, qd) = (&s[i], v[i]);
             let sq = Motion {
                 w: si.w * qd,
                 v: si.v * qd,
             };
-            let ai = Motion {
+            ap = Motion {
                 w: ap.w + vp.w.cross(&sq.w),
                 v: ap.v + vp.v.cross(&sq.w) + vp.w.cross(&sq.v),
             };
-            let vi = Motion {
+            vp = Motion {
                 w: vp.w + sq.w,
                 v: vp.v + sq.v,
             };
-            let h = iw.mul_motion(&vi);
-            f[i] = iw.mul_motion(&ai) + vi.cross_force(&h);
-            vp = vi;
-            ap = ai;
+            vw[i] = vp;
+            aw[i] = ap;
+        }
+        for i in 0..n {
+            let (iw, vi) = (&ic[i], &vw[i]);
+            let h = iw.mul_motion(vi);
+            f[i] = iw.mul_motion(&aw[i]) + vi.cross_force(&h);
         }
     }
     // Backward: subtree forces and composite inertias; n_i and column i of M.

@@ -21,7 +21,7 @@ pub struct WindowStat {
 impl WindowStat {
     #[inline]
     fn add(&mut self, x: f64) {
-        self.max = self.max.max(x);
+        self.max = max_of(self.max, x);
         self.sum_sq += x * x;
         self.samples += 1;
     }
@@ -40,6 +40,19 @@ impl WindowStat {
             0.0
         };
     }
+}
+
+/// The larger of `m` and `x`, `m` if `x` is NaN (as `f64::max` when `m` is not NaN, which the
+/// accumulators here never are): one `maxsd` instead of `f64::max`'s NaN handling.
+#[inline(always)]
+fn max_of(m: f64, x: f64) -> f64 {
+    if x > m { x } else { m }
+}
+
+/// The smaller of `m` and `x`, `m` if `x` is NaN (see [`max_of`]).
+#[inline(always)]
+fn min_of(m: f64, x: f64) -> f64 {
+    if x < m { x } else { m }
 }
 
 /// ‖e_d‖ [m].
@@ -209,24 +222,24 @@ impl Metrics {
             m.peak_time = t;
         }
         for (v, &e) in self.e_q_dot.iter_mut().zip(e_q_dot) {
-            v.max_abs = v.max_abs.max(e.abs());
+            let e = e.abs();
+            v.max_abs = max_of(v.max_abs, e);
             if let Some(k) = span {
-                v.after[k].add(e.abs());
+                v.after[k].add(e);
             }
-            if e.abs() > v.bound {
+            if e > v.bound {
                 v.last_exceeded = Some(t);
             }
         }
         self.k_end = k;
-        self.e_norm_max = self.e_norm_max.max(e_norm);
-        for (r, &x) in self
-            .torque
-            .iter_mut()
-            .zip(u)
-            .chain(self.joints.iter_mut().zip(q))
-        {
-            r.min = r.min.min(x);
-            r.max = r.max.max(x);
+        self.e_norm_max = max_of(self.e_norm_max, e_norm);
+        for (r, &x) in self.torque.iter_mut().zip(u) {
+            r.min = min_of(r.min, x);
+            r.max = max_of(r.max, x);
+        }
+        for (r, &x) in self.joints.iter_mut().zip(q) {
+            r.min = min_of(r.min, x);
+            r.max = max_of(r.max, x);
         }
         if sigma_min < self.sigma_min {
             self.sigma_min = sigma_min;

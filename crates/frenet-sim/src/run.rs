@@ -359,14 +359,22 @@ impl Runner<'_> {
                 detail,
             })
         };
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        // Branch-free reductions on the fast path (they vectorize); the entry is looked up only
+        // when one fails.
+        if x.iter().fold(false, |bad, v| bad | !v.is_finite()) {
+            let i = x.iter().position(|v| !v.is_finite()).unwrap_or(0);
             return stop(
                 TerminationKind::NonFinite,
                 format!("state entry {i} is {}", x[i]),
             );
         }
         let max_q_dot = self.scenario.limits.max_q_dot;
-        if let Some(i) = x[l.q_dot()].iter().position(|v| v.abs() > max_q_dot) {
+        let q_dot = &x[l.q_dot()];
+        if q_dot
+            .iter()
+            .fold(false, |bad, v| bad | (v.abs() > max_q_dot))
+            && let Some(i) = q_dot.iter().position(|v| v.abs() > max_q_dot)
+        {
             return stop(
                 TerminationKind::Diverged,
                 format!(
@@ -377,13 +385,17 @@ impl Runner<'_> {
             );
         }
         if self.scenario.limits.stop_at_joint_limits {
-            for (i, (&q, &(lo, hi))) in x[l.q()].iter().zip(&self.joint_bounds).enumerate() {
-                if q < lo || q > hi {
-                    return stop(
-                        TerminationKind::JointLimit,
-                        format!("q{} = {q:.5} rad is outside [{lo}, {hi}]", i + 1),
-                    );
-                }
+            let q = &x[l.q()];
+            let out = |(&q, &(lo, hi)): (&f64, &(f64, f64))| q < lo || q > hi;
+            let mut bounds = q.iter().zip(&self.joint_bounds);
+            if bounds.clone().fold(false, |bad, qb| bad | out(qb))
+                && let Some(i) = bounds.position(out)
+            {
+                let (q, (lo, hi)) = (q[i], self.joint_bounds[i]);
+                return stop(
+                    TerminationKind::JointLimit,
+                    format!("q{} = {q:.5} rad is outside [{lo}, {hi}]", i + 1),
+                );
             }
         }
         if x[l.s()] > self.s_end + 1e-9 {

@@ -93,7 +93,7 @@ impl KinematicController {
             mu2 = (1.0 - (sigma_min / dls.sigma_threshold).powi(2)) * dls.mu_max.powi(2);
             a += Mat3::identity() * mu2;
         }
-        let Some(a_inv) = a.try_inverse().filter(|m| m.iter().all(|x| x.is_finite())) else {
+        let Some(a_inv) = sym3::inverse(&a) else {
             q_dot_ref.fill(0.0);
             return KinematicReport {
                 e_d,

@@ -52,9 +52,54 @@ pub fn min_eigenvalue_closed_form(a: &Mat3) -> f64 {
     q + 2.0 * p * (phi + 2.0 * std::f64::consts::FRAC_PI_3).cos()
 }
 
+/// The inverse of a symmetric 3×3 matrix by its adjugate (six cofactors, one division), or
+/// `None` when it is singular or the result is not finite.
+pub fn inverse(a: &Mat3) -> Option<Mat3> {
+    let (a00, a01, a02) = (a[(0, 0)], a[(0, 1)], a[(0, 2)]);
+    let (a11, a12, a22) = (a[(1, 1)], a[(1, 2)], a[(2, 2)]);
+    let c00 = a11 * a22 - a12 * a12;
+    let c01 = a02 * a12 - a01 * a22;
+    let c02 = a01 * a12 - a02 * a11;
+    let det = a00 * c00 + a01 * c01 + a02 * c02;
+    if det == 0.0 {
+        return None;
+    }
+    let r = 1.0 / det;
+    let c11 = (a00 * a22 - a02 * a02) * r;
+    let c12 = (a01 * a02 - a00 * a12) * r;
+    let c22 = (a00 * a11 - a01 * a01) * r;
+    let (c00, c01, c02) = (c00 * r, c01 * r, c02 * r);
+    let inv = Mat3::new(c00, c01, c02, c01, c11, c12, c02, c12, c22);
+    inv.iter().all(|x| x.is_finite()).then_some(inv)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn inverse_agrees_with_nalgebra_and_refuses_singular_matrices() {
+        let mut seed = 0x2545f4914f6cdd1d_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for _ in 0..200 {
+            let m = Mat3::from_fn(|_, _| next());
+            let a = m * m.transpose() + Mat3::identity() * 1e-3;
+            let reference = a.try_inverse().unwrap();
+            let got = inverse(&a).unwrap();
+            let scale = reference.amax();
+            assert!((got - reference).amax() < 1e-12 * scale, "{got} vs {reference}");
+            assert!((got * a - Mat3::identity()).amax() < 1e-10 * scale * a.amax());
+        }
+        assert_eq!(inverse(&Mat3::new(1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 2.0)), None);
+        assert_eq!(inverse(&Mat3::zeros()), None);
+        assert_eq!(inverse(&(Mat3::identity() * 1e-200)), None);
+        assert_eq!(inverse(&(Mat3::identity() * f64::NAN)), None);
+    }
 
     #[test]
     fn agrees_with_nalgebra_symmetric_eigen() {

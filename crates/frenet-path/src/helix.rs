@@ -26,6 +26,10 @@ pub struct Helix {
     s_start: f64,
     kappa: f64,
     tau: f64,
+    /// a/c, b/c, sign·a/c: the frame's constant ratios, divided once.
+    a_c: f64,
+    b_c: f64,
+    ka_c: f64,
 }
 
 impl Helix {
@@ -45,6 +49,9 @@ impl Helix {
             s_start,
             kappa: a / (c * c),
             tau: sign * b / (c * c),
+            a_c: a / c,
+            b_c: b / c,
+            ka_c: sign * a / c,
         }
     }
 
@@ -78,14 +85,15 @@ impl Curve for Helix {
     /// Closed form: T = r′, N = (−cos, ∓sin, 0), B = T × N = (±b sin, −b cos, ±a)/c,
     /// κ = a/c², τ = ±b/c² (eqs. 1, 4 applied to eq. 19).
     fn frame(&self, s: f64) -> Frame {
-        let (a, b, c, k) = (self.a, self.b, self.c, self.sign);
-        let phi = s / c;
+        let (a, b, k) = (self.a, self.b, self.sign);
+        let (a_c, b_c, ka_c) = (self.a_c, self.b_c, self.ka_c);
+        let phi = s / self.c;
         let (sn, cs) = phi.sin_cos();
         Frame {
             r: Vec3::new(a * cs, k * a * sn, b * phi),
-            t: Vec3::new(-a * sn / c, k * a * cs / c, b / c),
+            t: Vec3::new(-a_c * sn, ka_c * cs, b_c),
             n: Vec3::new(-cs, -k * sn, 0.0),
-            b: Vec3::new(k * b * sn / c, -b * cs / c, k * a / c),
+            b: Vec3::new(k * b_c * sn, -b_c * cs, ka_c),
             kappa: self.kappa,
             tau: self.tau,
         }

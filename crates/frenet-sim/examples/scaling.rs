@@ -10,7 +10,6 @@
 //! output periods 10, 5, 2 and 1 ms, with `record = true` and `false`.
 
 use std::hint::black_box;
-use std::time::Instant;
 
 use frenet_robot::testing::{SplitMix64, random_chain};
 use frenet_robot::{
@@ -18,27 +17,16 @@ use frenet_robot::{
     position_and_jacobian, rnea,
 };
 use frenet_sim::scenario::PAPER_HELIX_TOML;
+use frenet_sim::timing::batched_median_ns;
 use frenet_sim::{Scenario, simulate};
 
 const SIZES: [usize; 5] = [3, 7, 14, 28, 56];
 const BATCH: usize = 64;
 
-/// Median over `batches` batches of the per-call mean of `f` [ns], after a warm-up.
-fn median_ns(batches: usize, mut f: impl FnMut(usize)) -> f64 {
-    for k in 0..BATCH * 8 {
-        f(k);
-    }
-    let mut v: Vec<f64> = (0..batches)
-        .map(|b| {
-            let t0 = Instant::now();
-            for j in 0..BATCH {
-                f(b * BATCH + j);
-            }
-            t0.elapsed().as_nanos() as f64 / BATCH as f64
-        })
-        .collect();
-    v.sort_by(f64::total_cmp);
-    v[v.len() / 2]
+/// Median over `batches` batches of [`BATCH`] calls of the per-call mean of `f` [ns], after a
+/// warm-up.
+fn median_ns(batches: usize, f: impl FnMut(usize)) -> f64 {
+    batched_median_ns(batches, BATCH, BATCH * 8, f)
 }
 
 fn slope(ns: &[f64], cost: &[f64]) -> f64 {

@@ -10,6 +10,7 @@ pub mod recorder;
 pub mod run;
 pub mod scenario;
 pub mod termination;
+pub mod timing;
 pub mod values;
 
 pub use closed_loop::ClosedLoop;

@@ -19,6 +19,7 @@ use anyhow::bail;
 use frenet_sim::integrators::radau5::Radau5;
 use frenet_sim::integrators::rk4::Rk4;
 use frenet_sim::scenario::{ControlMode, IntegratorKind};
+use frenet_sim::timing::{batched_median_ns, median};
 use frenet_sim::{ClosedLoop, Scenario, simulate};
 use serde::Serialize;
 
@@ -327,21 +328,9 @@ fn kernels(model: &frenet_robot::Model, calls: usize) -> Kernels {
 }
 
 /// Warm-up, then the median over batches of [`BATCH`] calls of the per-call mean [ns].
-fn batched_median(calls: usize, mut f: impl FnMut(usize)) -> f64 {
-    for k in 0..calls.min(2000) {
-        f(k);
-    }
+fn batched_median(calls: usize, f: impl FnMut(usize)) -> f64 {
     let batch = BATCH.min(calls);
-    let mut means: Vec<f64> = (0..(calls / batch).max(1))
-        .map(|b| {
-            let t0 = Instant::now();
-            for j in 0..batch {
-                f(b * batch + j);
-            }
-            t0.elapsed().as_nanos() as f64 / batch as f64
-        })
-        .collect();
-    median(&mut means)
+    batched_median_ns((calls / batch.max(1)).max(1), batch, calls.min(2000), f)
 }
 
 fn describe(s: &Scenario) -> (&'static str, &'static str, Option<f64>) {
@@ -543,19 +532,6 @@ fn timer_overhead() -> f64 {
         })
         .collect();
     median(&mut v)
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let m = v.len() / 2;
-    if v.len() % 2 == 1 {
-        v[m]
-    } else {
-        0.5 * (v[m - 1] + v[m])
-    }
 }
 
 fn med_min_max(v: &mut [f64]) -> MedMinMax {

@@ -92,10 +92,16 @@ mod tests {
             let reference = a.try_inverse().unwrap();
             let got = inverse(&a).unwrap();
             let scale = reference.amax();
-            assert!((got - reference).amax() < 1e-12 * scale, "{got} vs {reference}");
+            assert!(
+                (got - reference).amax() < 1e-12 * scale,
+                "{got} vs {reference}"
+            );
             assert!((got * a - Mat3::identity()).amax() < 1e-10 * scale * a.amax());
         }
-        assert_eq!(inverse(&Mat3::new(1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 2.0)), None);
+        assert_eq!(
+            inverse(&Mat3::new(1.0, 1.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 2.0)),
+            None
+        );
         assert_eq!(inverse(&Mat3::zeros()), None);
         assert_eq!(inverse(&(Mat3::identity() * 1e-200)), None);
         assert_eq!(inverse(&(Mat3::identity() * f64::NAN)), None);

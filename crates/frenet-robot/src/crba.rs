@@ -4,7 +4,7 @@ use nalgebra::DMatrix;
 
 use crate::data::Data;
 use crate::fixed::with_known_len;
-use crate::kinematics::{update_local, update_world};
+use crate::kinematics::{joint_translation, placements_n};
 use crate::math::Vec3;
 use crate::model::Model;
 use crate::spatial::{Force, Inertia, Motion};
@@ -15,6 +15,10 @@ use crate::spatial::{Force, Inertia, Motion};
 /// taken to base coordinates (independent products instead of a chain of transforms per column).
 /// Both triangles of `data.m` are filled; also returned. Fills the placements of `data` as
 /// [`crate::forward_kinematics`] does.
+///
+/// Every joint placement but the first is Rx(α_i) Rz(γ_i + q_i) (see
+/// `model::align_body_frames`), so both the forward kinematics and the transforms of the
+/// composite inertias are products by elementary rotations.
 pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64> {
     debug_assert_eq!(q.len(), model.nq());
     with_known_len(
@@ -25,43 +29,126 @@ pub fn crba<'d>(model: &Model, data: &'d mut Data, q: &[f64]) -> &'d DMatrix<f64
     &data.m
 }
 
+/// A rigid-body inertia about a frame origin with the six entries of the symmetric rotational
+/// inertia as scalars (the running composite inertia of [`crba`]).
+#[derive(Clone, Copy)]
+struct Composite {
+    m: f64,
+    h: Vec3,
+    xx: f64,
+    yy: f64,
+    zz: f64,
+    xy: f64,
+    xz: f64,
+    yz: f64,
+}
+
+impl Composite {
+    #[inline(always)]
+    fn add(&mut self, b: &Inertia) {
+        let i = &b.i;
+        self.m += b.m;
+        self.h += b.h;
+        self.xx += i[(0, 0)];
+        self.yy += i[(1, 1)];
+        self.zz += i[(2, 2)];
+        self.xy += i[(1, 0)];
+        self.xz += i[(2, 0)];
+        self.yz += i[(2, 1)];
+    }
+
+    /// Coordinates turned by Rz(θ), (sin θ, cos θ) = (s, c): Rz I Rzᵀ, Rz h.
+    #[inline(always)]
+    fn rotate_z(&mut self, s: f64, c: f64) {
+        let (cc, ss, cs) = (c * c, s * s, c * s);
+        let cs2 = cs + cs;
+        let (xx, yy, xy) = (self.xx, self.yy, self.xy);
+        self.xx = cc * xx - cs2 * xy + ss * yy;
+        self.yy = ss * xx + cs2 * xy + cc * yy;
+        self.xy = cs * (xx - yy) + (cc - ss) * xy;
+        let (xz, yz) = (self.xz, self.yz);
+        self.xz = c * xz - s * yz;
+        self.yz = s * xz + c * yz;
+        let h = self.h;
+        self.h = Vec3::new(c * h.x - s * h.y, s * h.x + c * h.y, h.z);
+    }
+
+    /// Coordinates turned by Rx(α), `rx` = (cos α, sin α, cos²α, sin²α, cos α sin α).
+    #[inline(always)]
+    fn rotate_x(&mut self, rx: &[f64; 5]) {
+        let [c, s, cc, ss, cs] = *rx;
+        let cs2 = cs + cs;
+        let (yy, zz, yz) = (self.yy, self.zz, self.yz);
+        self.yy = cc * yy - cs2 * yz + ss * zz;
+        self.zz = ss * yy + cs2 * yz + cc * zz;
+        self.yz = cs * (yy - zz) + (cc - ss) * yz;
+        let (xy, xz) = (self.xy, self.xz);
+        self.xy = c * xy - s * xz;
+        self.xz = s * xy + c * xz;
+        let h = self.h;
+        self.h = Vec3::new(h.x, c * h.y - s * h.z, s * h.y + c * h.z);
+    }
+
+    /// About the origin moved to −p (the parent origin, p the child origin in the current
+    /// coordinates): Ī' = Ī − m [p]×² − [p]×[h']× − [h']×[p]×, h' = h + m p; the correction
+    /// h pᵀ + p hᵀ + m p pᵀ is symmetric.
+    #[inline(always)]
+    fn translate(&mut self, p: &Vec3) {
+        let h = self.h;
+        let m = self.m;
+        let mp = p * m;
+        let hn = h + mp;
+        let d = 2.0 * p.dot(&h) + mp.dot(p);
+        self.xy -= hn.y * p.x + p.y * h.x;
+        self.xz -= hn.z * p.x + p.z * h.x;
+        self.yz -= hn.z * p.y + p.z * h.y;
+        self.xx += d - (hn.x + h.x) * p.x;
+        self.yy += d - (hn.y + h.y) * p.y;
+        self.zz += d - (hn.z + h.z) * p.z;
+        self.h = hn;
+    }
+}
+
 /// [`crba`] for the `n` = [`Model::nq`] bodies.
 #[inline(always)]
 fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
-    update_local(model, data, q);
-    update_world(model, data, n);
-    data.stamp_kinematics(q);
     // Slices of length n: with n a constant (see `crate::fixed`) the indexing is check-free.
     let bodies = &model.bodies[..n];
     let armature = &model.armature[..n];
+    placements_n(model, data, q, n);
+    let (sn, cs) = (&data.sn[..n], &data.cs[..n]);
     let (body_rot, body_pos) = (&data.body_rot[..n], &data.body_pos[..n]);
-    let (local_rot, local_pos) = (&data.local_rot[..n], &data.local_pos[..n]);
     let (f, a) = (&mut data.f[..n], &mut data.a[..n]);
     let m = &mut data.m.as_mut_slice()[..n * n];
-    // The model is a serial chain (body i − 1 is the parent of body i), so the composite
-    // inertia is a running value (kept in registers, not re-read from memory) and the loops
-    // below write every entry of M.
-    let mut ici = Inertia::default();
+    // Backward: the composite inertia in body coordinates as a running value.
+    let mut ic = Composite {
+        m: 0.0,
+        h: Vec3::zeros(),
+        xx: 0.0,
+        yy: 0.0,
+        zz: 0.0,
+        xy: 0.0,
+        xz: 0.0,
+        yz: 0.0,
+    };
     for i in (0..n).rev() {
         let body = &bodies[i];
-        debug_assert_eq!(body.parent, i.checked_sub(1));
-        ici = ici.add(&body.inertia);
+        ic.add(&body.inertia);
         // I^c_i S_i and S_i in base coordinates; the zero entries of the local I^c_i S_i are
         // skipped explicitly (the compiler may not drop a product by 0.0).
         let r = &body_rot[i];
         let o = &body_pos[i];
         let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
-        let h = &ici.h;
+        let h = &ic.h;
         let (n_w, f_w, mii) = if body.prismatic {
             // n = (h_y, −h_x, 0), f = (0, 0, m).
-            (c0 * h.y - c1 * h.x, c2 * ici.m, ici.m)
+            (c0 * h.y - c1 * h.x, c2 * ic.m, ic.m)
         } else {
             // n = Ī e_z, f = (−h_y, h_x, 0).
-            let iz = ici.i.column(2);
             (
-                c0 * iz[0] + c1 * iz[1] + c2 * iz[2],
+                c0 * ic.xz + c1 * ic.yz + c2 * ic.zz,
                 c1 * h.x - c0 * h.y,
-                iz[2],
+                ic.zz,
             )
         };
         // Column-major storage: entry (j, i) at i·n + j.
@@ -70,7 +157,7 @@ fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
             n: n_w + o.cross(&f_w),
             f: f_w,
         };
-        let z = r.column(2).into_owned();
+        let z = c2.into_owned();
         a[i] = if body.prismatic {
             Motion {
                 w: Vec3::zeros(),
@@ -83,7 +170,10 @@ fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
             }
         };
         if i > 0 {
-            ici = ici.in_parent(&local_rot[i], &local_pos[i]);
+            // To the parent: X = (Rx(α) Rz(φ), t).
+            ic.rotate_z(sn[i], cs[i]);
+            ic.rotate_x(&body.rx);
+            ic.translate(&joint_translation(body, q[i]));
         }
     }
     for i in 0..n {
@@ -94,4 +184,5 @@ fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
             m[j * n + i] = mji;
         }
     }
+    data.stamp_kinematics(q);
 }

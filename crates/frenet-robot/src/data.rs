@@ -70,6 +70,8 @@ pub struct Data {
     /// sin q_i, cos q_i of every joint (computed together, see `math::sin_cos_into`).
     pub(crate) sn: Vec<f64>,
     pub(crate) cs: Vec<f64>,
+    /// CRBA: the angles of the Rz factors of the joint placements (q_i + γ_i, or γ_i).
+    pub(crate) phi: Vec<f64>,
 }
 
 impl Data {
@@ -108,6 +110,7 @@ impl Data {
             fk_valid: false,
             sn: vec![0.0; n],
             cs: vec![0.0; n],
+            phi: vec![0.0; n],
         }
     }
 

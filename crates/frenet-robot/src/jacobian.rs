@@ -3,8 +3,8 @@
 
 use crate::data::Data;
 use crate::fixed::with_known_len;
-use crate::kinematics::{frame_position, joint_placement_sc, rot_times_rz};
-use crate::math::{Mat3, Vec3, mul3};
+use crate::kinematics::{frame_position, placements_n};
+use crate::math::Vec3;
 use crate::model::{FrameId, Model};
 
 /// Fills `data.jac` (6×n) with the Jacobian of `frame`, after
@@ -62,32 +62,4 @@ pub fn position_and_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: F
     let p = frame_position(model, data, frame);
     fill_columns(model, data, frame, &p);
     p
-}
-
-/// `base_from_body` of the `n` bodies of the chain (body i − 1 is the parent of body i), the
-/// running placement kept in registers.
-#[inline(always)]
-fn placements_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
-    let bodies = &model.bodies[..n];
-    let (sn, cs) = (&mut data.sn[..n], &mut data.cs[..n]);
-    crate::math::sin_cos_into(q, sn, cs);
-    let (body_rot, body_pos) = (&mut data.body_rot[..n], &mut data.body_pos[..n]);
-    let mut rw = Mat3::identity();
-    let mut pw = Vec3::zeros();
-    for i in 0..n {
-        let body = &bodies[i];
-        debug_assert_eq!(body.parent, i.checked_sub(1));
-        if i == 0 {
-            (rw, pw) = joint_placement_sc(body, q[i], sn[i], cs[i]);
-        } else if body.prismatic {
-            let r = mul3(&rw, &body.rot);
-            pw = pw + rw * body.trans + r.column(2) * q[i];
-            rw = r;
-        } else {
-            pw += rw * body.trans;
-            rw = rot_times_rz(&mul3(&rw, &body.rot), sn[i], cs[i]);
-        }
-        body_rot[i] = rw;
-        body_pos[i] = pw;
-    }
 }

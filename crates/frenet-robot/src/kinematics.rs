@@ -3,6 +3,7 @@
 use nalgebra::{Rotation3, Translation3, UnitQuaternion};
 
 use crate::data::Data;
+use crate::fixed::with_known_len;
 use crate::math::{Iso3, Mat3, Vec3, mul3};
 use crate::model::{Body, FrameId, Model};
 
@@ -40,46 +41,61 @@ pub(crate) fn rot_times_rz(r: &Mat3, s: f64, c: f64) -> Mat3 {
     Mat3::from_columns(&[x, y, r.column(2).into_owned()])
 }
 
-/// Fills the joint placements `parent_from_body` at `q` (scratch for the dynamics).
+/// `base_from_body` of the `n` = [`Model::nq`] bodies at `q` into `data.body_rot`,
+/// `data.body_pos`: R_i = R_{i−1} Rx(α_i) Rz(φ_i), φ_i = q_i + γ_i (γ_i for a prismatic joint),
+/// every placement but the first being Rx(α) Rz(γ) (see `model::align_body_frames`); the
+/// running placement stays in registers (body i − 1 is the parent of body i). Leaves
+/// (sin φ_i, cos φ_i) in `data.sn`, `data.cs`. The one forward kinematics of the crate, so that
+/// every algorithm leaves bitwise the same placements.
 #[inline(always)]
-pub(crate) fn update_local(model: &Model, data: &mut Data, q: &[f64]) {
-    debug_assert_eq!(q.len(), model.nq());
-    let n = q.len();
+pub(crate) fn placements_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
+    let bodies = &model.bodies[..n];
+    let q = &q[..n];
+    let phi = &mut data.phi[..n];
+    for i in 0..n {
+        let b = &bodies[i];
+        phi[i] = if b.prismatic { b.gamma } else { q[i] + b.gamma };
+    }
     let (sn, cs) = (&mut data.sn[..n], &mut data.cs[..n]);
-    crate::math::sin_cos_into(q, sn, cs);
-    let it = model.bodies[..n]
-        .iter()
-        .zip(q)
-        .zip(sn.iter().zip(cs.iter()))
-        .zip(data.local_rot[..n].iter_mut().zip(&mut data.local_pos[..n]));
-    for (((body, &qi), (&s, &c)), (lr, lp)) in it {
-        (*lr, *lp) = joint_placement_sc(body, qi, s, c);
+    crate::math::sin_cos_into(phi, sn, cs);
+    let (body_rot, body_pos) = (&mut data.body_rot[..n], &mut data.body_pos[..n]);
+    let mut w = Mat3::identity();
+    let mut o = Vec3::zeros();
+    for i in 0..n {
+        let b = &bodies[i];
+        debug_assert_eq!(b.parent, i.checked_sub(1));
+        if i == 0 {
+            w = rot_times_rz(&b.rot, sn[0], cs[0]);
+            o = b.trans;
+            if b.prismatic {
+                o += b.rot.column(2) * q[0];
+            }
+        } else {
+            o += w * joint_translation(b, q[i]);
+            // R Rx(α): columns 1 and 2 mix; then Rz(φ): columns 0 and 1.
+            let [ca, sa, ..] = b.rx;
+            let (c0, c1, c2) = (w.column(0), w.column(1), w.column(2));
+            let y = c1 * ca + c2 * sa;
+            let z = c2 * ca - c1 * sa;
+            let (s, c) = (sn[i], cs[i]);
+            let x = c0 * c + y * s;
+            let y = y * c - c0 * s;
+            w = Mat3::from_columns(&[x, y, z]);
+        }
+        body_rot[i] = w;
+        body_pos[i] = o;
     }
 }
 
-/// Composes the joint placements of the first `n` bodies (all of them) into `base_from_body`
-/// (after [`update_local`]). The chain is
-/// serial (body i − 1 is the parent of body i): the running placement stays in registers
-/// instead of being read back from the store of the previous iteration.
+/// The translation of `parent_from_body` of a body but the first (whose `rot` is Rx(α) Rz(γ))
+/// at joint coordinate `qi`.
 #[inline(always)]
-pub(crate) fn update_world(model: &Model, data: &mut Data, n: usize) {
-    let mut rw = Mat3::identity();
-    let mut pw = Vec3::zeros();
-    let it = model.bodies[..n]
-        .iter()
-        .zip(data.local_rot[..n].iter().zip(&data.local_pos[..n]))
-        .zip(data.body_rot[..n].iter_mut().zip(&mut data.body_pos[..n]));
-    for (i, ((body, (r, p)), (bo, po))) in it.enumerate() {
-        debug_assert_eq!(body.parent, i.checked_sub(1));
-        if i == 0 {
-            rw = *r;
-            pw = *p;
-        } else {
-            pw += rw * p;
-            rw = mul3(&rw, r);
-        }
-        *bo = rw;
-        *po = pw;
+pub(crate) fn joint_translation(b: &Body, qi: f64) -> Vec3 {
+    if b.prismatic {
+        let [ca, sa, ..] = b.rx;
+        b.trans + Vec3::new(0.0, -sa, ca) * qi
+    } else {
+        b.trans
     }
 }
 
@@ -87,8 +103,12 @@ pub(crate) fn update_world(model: &Model, data: &mut Data, n: usize) {
 /// at the joint coordinates `q` [rad or m]. Frames are then read with [`frame_placement`],
 /// [`frame_position`] and [`frame_rotation`]; p = k(q), eq. (5).
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
-    update_local(model, data, q);
-    update_world(model, data, q.len());
+    debug_assert_eq!(q.len(), model.nq());
+    with_known_len(
+        model.nq(),
+        #[inline(always)]
+        |n| placements_n(model, data, q, n),
+    );
     data.stamp_kinematics(q);
 }
 

@@ -89,6 +89,68 @@ pub(crate) struct Body {
     pub prismatic: bool,
     /// The lumped inertia of the body about its origin, in body coordinates.
     pub inertia: Inertia,
+    /// For every body but the first, `rot` = Rx(α) Rz(γ) exactly (the body frames are turned
+    /// about their z axes at load time, see [`align_body_frames`]): (cos α, sin α, cos²α,
+    /// sin²α, cos α sin α), for the CRBA's transforms by elementary rotations.
+    pub rx: [f64; 5],
+    /// γ [rad] of `rot` = Rx(α) Rz(γ); 0 for the first body.
+    pub gamma: f64,
+}
+
+/// `Rz(θ)` from (sin θ, cos θ).
+fn rz(s: f64, c: f64) -> Mat3 {
+    Mat3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Turns the frame of every body about its own z axis (the joint axis, so the joint stays a
+/// rotation about or translation along local z; origins are kept) so that the next joint axis
+/// has no x component: then `rot` of every body but the first is Rx(α) Rz(γ) (modified
+/// Denavit–Hartenberg orientations), stored exactly in that form with (α, γ) in `rx`, `gamma`.
+/// The inertias, the next body's placement and the frames on the body are re-expressed in the
+/// turned frame; the model is the same up to rounding.
+pub(crate) fn align_body_frames(bodies: &mut [Body], frames: &mut [Frame]) {
+    use core::f64::consts::{FRAC_PI_2, PI};
+    let n = bodies.len();
+    for i in 0..n {
+        if i + 1 < n {
+            let u = bodies[i + 1].rot.column(2).into_owned();
+            if u.x != 0.0 || u.y != 0.0 {
+                // Turn by β so that the xy part of u lies on ±y, the smaller of the two turns.
+                let mut beta = u.y.atan2(u.x) - FRAC_PI_2;
+                if beta < -FRAC_PI_2 {
+                    beta += PI;
+                }
+                let (s, c) = beta.sin_cos();
+                let q = rz(s, c);
+                let qt = q.transpose();
+                let b = &mut bodies[i];
+                b.rot *= q;
+                b.inertia.h = qt * b.inertia.h;
+                b.inertia.i = crate::math::rotate_symmetric(&qt, &b.inertia.i);
+                let nb = &mut bodies[i + 1];
+                nb.rot = qt * nb.rot;
+                nb.trans = qt * nb.trans;
+                for f in frames.iter_mut().filter(|f| f.body == Some(i)) {
+                    f.rot = qt * f.rot;
+                    f.trans = qt * f.trans;
+                }
+            }
+        }
+        if i > 0 {
+            // rot ≈ Rx(α) Rz(γ): third column (0, −sin α, cos α), Rx(α)ᵀ rot ≈ Rz(γ).
+            let r = bodies[i].rot;
+            let h = r[(1, 2)].hypot(r[(2, 2)]);
+            let (ca, sa) = (r[(2, 2)] / h, -r[(1, 2)] / h);
+            let rxt = Mat3::new(1.0, 0.0, 0.0, 0.0, ca, sa, 0.0, -sa, ca);
+            let z = rxt * r;
+            let gamma = z[(1, 0)].atan2(z[(0, 0)]);
+            let (sg, cg) = gamma.sin_cos();
+            let b = &mut bodies[i];
+            b.rot = rxt.transpose() * rz(sg, cg);
+            b.rx = [ca, sa, ca * ca, sa * sa, ca * sa];
+            b.gamma = gamma;
+        }
+    }
 }
 
 /// Index of a named frame in [`Model::frames`].

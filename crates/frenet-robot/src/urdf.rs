@@ -378,6 +378,8 @@ fn from_robot(robot: &Robot, tip: Option<&str>, origin: &str) -> Result<Model, R
                         trans: body_frame.trans,
                         prismatic: kind == JointKind::Prismatic,
                         inertia: Inertia::default(),
+                        rx: [1.0, 0.0, 1.0, 0.0, 0.0],
+                        gamma: 0.0,
                     });
                     joints[k] = Some(JointInfo {
                         name: j.name.clone(),
@@ -480,6 +482,7 @@ fn from_robot(robot: &Robot, tip: Option<&str>, origin: &str) -> Result<Model, R
         }
     }
     let tip = FrameId(frames.iter().position(|f| f.name == tip_name).unwrap_or(0));
+    crate::model::align_body_frames(&mut bodies, &mut frames);
 
     Ok(Model {
         name: robot.name.clone(),

@@ -57,15 +57,18 @@ impl Composite {
         self.yz += i[(2, 1)];
     }
 
-    /// Coordinates turned by Rz(θ), (sin θ, cos θ) = (s, c): Rz I Rzᵀ, Rz h.
+    /// Coordinates turned by Rz(θ), (sin θ, cos θ) = (s, c): Rz I Rzᵀ, Rz h. With
+    /// d = I_xx − I_yy: I_xx' = I_xx − u, I_yy' = I_yy + u for u = s² d + 2cs I_xy, and
+    /// I_xy' = cs d + (1 − 2s²) I_xy.
     #[inline(always)]
     fn rotate_z(&mut self, s: f64, c: f64) {
-        let (cc, ss, cs) = (c * c, s * s, c * s);
-        let cs2 = cs + cs;
+        let (ss, cs) = (s * s, c * s);
         let (xx, yy, xy) = (self.xx, self.yy, self.xy);
-        self.xx = cc * xx - cs2 * xy + ss * yy;
-        self.yy = ss * xx + cs2 * xy + cc * yy;
-        self.xy = cs * (xx - yy) + (cc - ss) * xy;
+        let d = xx - yy;
+        let u = ss * d + (cs + cs) * xy;
+        self.xx = xx - u;
+        self.yy = yy + u;
+        self.xy = cs * d + (1.0 - (ss + ss)) * xy;
         let (xz, yz) = (self.xz, self.yz);
         self.xz = c * xz - s * yz;
         self.yz = s * xz + c * yz;
@@ -73,15 +76,17 @@ impl Composite {
         self.h = Vec3::new(c * h.x - s * h.y, s * h.x + c * h.y, h.z);
     }
 
-    /// Coordinates turned by Rx(α), `rx` = (cos α, sin α, cos²α, sin²α, cos α sin α).
+    /// Coordinates turned by Rx(α), `rx` = (cos α, sin α, sin²α, cos α sin α,
+    /// 2 cos α sin α, 1 − 2 sin²α) (as [`Composite::rotate_z`] on y, z).
     #[inline(always)]
-    fn rotate_x(&mut self, rx: &[f64; 5]) {
-        let [c, s, cc, ss, cs] = *rx;
-        let cs2 = cs + cs;
+    fn rotate_x(&mut self, rx: &[f64; 6]) {
+        let [c, s, ss, cs, cs2, c2] = *rx;
         let (yy, zz, yz) = (self.yy, self.zz, self.yz);
-        self.yy = cc * yy - cs2 * yz + ss * zz;
-        self.zz = ss * yy + cs2 * yz + cc * zz;
-        self.yz = cs * (yy - zz) + (cc - ss) * yz;
+        let d = yy - zz;
+        let u = ss * d + cs2 * yz;
+        self.yy = yy - u;
+        self.zz = zz + u;
+        self.yz = cs * d + c2 * yz;
         let (xy, xz) = (self.xy, self.xz);
         self.xy = c * xy - s * xz;
         self.xz = s * xy + c * xz;
@@ -90,21 +95,20 @@ impl Composite {
     }
 
     /// About the origin moved to −p (the parent origin, p the child origin in the current
-    /// coordinates): Ī' = Ī − m [p]×² − [p]×[h']× − [h']×[p]×, h' = h + m p; the correction
-    /// h pᵀ + p hᵀ + m p pᵀ is symmetric.
+    /// coordinates): Ī' = Ī − m [p]×² − [p]×[h']× − [h']×[p]×, h' = h + m p. The correction
+    /// is h' pᵀ + p hᵀ off the diagonal and, with g = h + h', (g·p) − g_a p_a on it.
     #[inline(always)]
     fn translate(&mut self, p: &Vec3) {
         let h = self.h;
-        let m = self.m;
-        let mp = p * m;
-        let hn = h + mp;
-        let d = 2.0 * p.dot(&h) + mp.dot(p);
+        let hn = h + p * self.m;
+        let g = h + hn;
+        let gp = g.component_mul(p);
         self.xy -= hn.y * p.x + p.y * h.x;
         self.xz -= hn.z * p.x + p.z * h.x;
         self.yz -= hn.z * p.y + p.z * h.y;
-        self.xx += d - (hn.x + h.x) * p.x;
-        self.yy += d - (hn.y + h.y) * p.y;
-        self.zz += d - (hn.z + h.z) * p.z;
+        self.xx += gp.y + gp.z;
+        self.yy += gp.x + gp.z;
+        self.zz += gp.x + gp.y;
         self.h = hn;
     }
 }

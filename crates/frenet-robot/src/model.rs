@@ -90,9 +90,10 @@ pub(crate) struct Body {
     /// The lumped inertia of the body about its origin, in body coordinates.
     pub inertia: Inertia,
     /// For every body but the first, `rot` = Rx(α) Rz(γ) exactly (the body frames are turned
-    /// about their z axes at load time, see [`align_body_frames`]): (cos α, sin α, cos²α,
-    /// sin²α, cos α sin α), for the CRBA's transforms by elementary rotations.
-    pub rx: [f64; 5],
+    /// about their z axes at load time, see [`align_body_frames`]): (cos α, sin α, sin²α,
+    /// cos α sin α, 2 cos α sin α, 1 − 2 sin²α), for the CRBA's transforms by elementary
+    /// rotations.
+    pub rx: [f64; 6],
     /// γ [rad] of `rot` = Rx(α) Rz(γ); 0 for the first body.
     pub gamma: f64,
 }
@@ -147,7 +148,7 @@ pub(crate) fn align_body_frames(bodies: &mut [Body], frames: &mut [Frame]) {
             let (sg, cg) = gamma.sin_cos();
             let b = &mut bodies[i];
             b.rot = rxt.transpose() * rz(sg, cg);
-            b.rx = [ca, sa, ca * ca, sa * sa, ca * sa];
+            b.rx = [ca, sa, sa * sa, ca * sa, 2.0 * ca * sa, 1.0 - 2.0 * sa * sa];
             b.gamma = gamma;
         }
     }

@@ -378,7 +378,7 @@ fn from_robot(robot: &Robot, tip: Option<&str>, origin: &str) -> Result<Model, R
                         trans: body_frame.trans,
                         prismatic: kind == JointKind::Prismatic,
                         inertia: Inertia::default(),
-                        rx: [1.0, 0.0, 1.0, 0.0, 0.0],
+                        rx: [1.0, 0.0, 0.0, 0.0, 0.0, 1.0],
                         gamma: 0.0,
                     });
                     joints[k] = Some(JointInfo {

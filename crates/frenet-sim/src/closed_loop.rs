@@ -82,6 +82,10 @@ pub struct ClosedLoop {
     e_q: VecN,
     a: DMatrix<f64>,
     b: DVector<f64>,
+    /// The semi-implicit step's explicit torques r and implicit diagonal d (see
+    /// [`crate::semi_implicit`]).
+    r_explicit: DVector<f64>,
+    d_implicit: DVector<f64>,
 }
 
 impl ClosedLoop {
@@ -139,6 +143,8 @@ impl ClosedLoop {
             e_q: VecN::zeros(n),
             a: DMatrix::zeros(n, n),
             b: DVector::zeros(n),
+            r_explicit: DVector::zeros(n),
+            d_implicit: DVector::zeros(n),
         }
     }
 
@@ -209,17 +215,9 @@ impl ClosedLoop {
         };
         // M and n in one pass; with a shared plant the kinematics of `control` are reused.
         frenet_robot::mass_matrix_and_bias(pm, pd, &x[l.q()], &x[l.q_dot()]);
-        self.a.copy_from(&pd.m);
-        let nle = &pd.nle;
         let kd = &self.cascade.dynamic.k_d;
         let kp = &self.cascade.dynamic.k_p;
-        // b = M·q̇ₖ first (column-major gemv), then the explicit terms.
-        self.b.gemv(
-            1.0,
-            &self.a,
-            &nalgebra::DVectorView::from_slice(&x[l.q_dot()], n),
-            0.0,
-        );
+        // The explicit torques r and the implicit diagonal d of (M + h·D)·q̇ₖ₊₁ = M·q̇ₖ + h(r − n).
         for i in 0..n {
             let q_dot = x[n + i];
             let (mut rhs, mut diag) = if self.saturated & (1 << i.min(63)) != 0 {
@@ -236,10 +234,19 @@ impl ClosedLoop {
                 rhs += -fr.torque(i, q_dot) + slope * q_dot;
                 diag += slope;
             }
-            self.b[i] += h * (-nle[i] + rhs);
-            self.a[(i, i)] += h * diag;
+            self.r_explicit[i] = rhs;
+            self.d_implicit[i] = diag;
         }
-        if !solve_spd(&mut self.a, &mut self.b) {
+        if !crate::semi_implicit::solve_step(
+            &pd.m,
+            &x[l.q_dot()],
+            h,
+            self.r_explicit.as_slice(),
+            pd.nle.as_slice(),
+            self.d_implicit.as_slice(),
+            &mut self.a,
+            &mut self.b,
+        ) {
             return false;
         }
         for i in 0..n {
@@ -309,32 +316,6 @@ impl OdeSystem for ClosedLoop {
         dx[l.e_q()].copy_from_slice(self.out.e_q_dot.as_slice());
         dx[l.k()] = self.out.k_dot;
         dx[l.s()] = self.s_dot;
-    }
-}
-
-/// Solves A·x = b (A symmetric positive definite, overwritten) in place; false when A is not
-/// positive definite. The common arm sizes go through nalgebra's fixed-size Cholesky, which the
-/// compiler unrolls (about 4× fewer instructions than the dynamic one at n = 7); both allocate
-/// nothing.
-fn solve_spd(a: &mut DMatrix<f64>, b: &mut DVector<f64>) -> bool {
-    fn fixed<const N: usize>(a: &DMatrix<f64>, b: &mut DVector<f64>) -> bool {
-        let m = nalgebra::SMatrix::<f64, N, N>::from_column_slice(a.as_slice());
-        let Some(ch) = m.cholesky() else { return false };
-        let mut x = nalgebra::SVector::<f64, N>::from_column_slice(b.as_slice());
-        ch.solve_mut(&mut x);
-        b.as_mut_slice().copy_from_slice(x.as_slice());
-        x.iter().all(|v| v.is_finite())
-    }
-    match a.nrows() {
-        6 => fixed::<6>(a, b),
-        7 => fixed::<7>(a, b),
-        _ => {
-            if frenet_robot::linalg::cholesky_in_place(a).is_err() {
-                return false;
-            }
-            frenet_robot::linalg::cholesky_solve_in_place(a, b);
-            true
-        }
     }
 }
 

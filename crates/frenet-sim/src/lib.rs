@@ -9,6 +9,7 @@ pub mod output;
 pub mod recorder;
 pub mod run;
 pub mod scenario;
+pub mod semi_implicit;
 pub mod termination;
 pub mod timing;
 pub mod values;

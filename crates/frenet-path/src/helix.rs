@@ -71,7 +71,7 @@ impl Curve for Helix {
     fn eval(&self, s: f64) -> CurvePoint {
         let (a, b, c, k) = (self.a, self.b, self.c, self.sign);
         let phi = s / c;
-        let (sn, cs) = phi.sin_cos();
+        let (sn, cs) = frenet_math::sin_cos(phi);
         let c2 = c * c;
         let c3 = c2 * c;
         CurvePoint {
@@ -88,7 +88,7 @@ impl Curve for Helix {
         let (a, b, k) = (self.a, self.b, self.sign);
         let (a_c, b_c, ka_c) = (self.a_c, self.b_c, self.ka_c);
         let phi = s / self.c;
-        let (sn, cs) = phi.sin_cos();
+        let (sn, cs) = frenet_math::sin_cos(phi);
         Frame {
             r: Vec3::new(a * cs, k * a * sn, b * phi),
             t: Vec3::new(-a_c * sn, ka_c * cs, b_c),

@@ -19,32 +19,22 @@ pub fn frame_jacobian(model: &Model, data: &mut Data, frame: FrameId) {
 
 #[inline(always)]
 fn fill_columns(model: &Model, data: &mut Data, frame: FrameId, p: &Vec3) {
-    // On a chain the joints moving the frame are 0..=b; the other columns are zero.
-    let mut b = model.frames[frame.0].body;
-    let first_zero = b.map_or(0, |b| b + 1);
-    for j in first_zero..model.nq() {
-        data.jac.column_mut(j).fill(0.0);
-    }
-    while let Some(j) = b {
-        let z = data.body_rot[j].column(2).into_owned();
-        let mut col = data.jac.column_mut(j);
-        if model.bodies[j].prismatic {
-            col[0] = z.x;
-            col[1] = z.y;
-            col[2] = z.z;
-            col[3] = 0.0;
-            col[4] = 0.0;
-            col[5] = 0.0;
+    // On a chain (body i − 1 is the parent of body i) the joints moving the frame are 0..=b;
+    // the other columns are zero. Column-major storage: column j is jac[6j..6j + 6].
+    let n = model.nq();
+    let moving = model.frames[frame.0].body.map_or(0, |b| b + 1);
+    let jac = &mut data.jac.as_mut_slice()[..6 * n];
+    let (cols, zero) = jac.split_at_mut(6 * moving);
+    zero.fill(0.0);
+    let placements = data.body_rot.iter().zip(&data.body_pos);
+    for ((col, body), (r, o)) in cols.chunks_exact_mut(6).zip(&model.bodies).zip(placements) {
+        let z = r.column(2);
+        let (v, w) = if body.prismatic {
+            (z.into_owned(), Vec3::zeros())
         } else {
-            let v = z.cross(&(p - data.body_pos[j]));
-            col[0] = v.x;
-            col[1] = v.y;
-            col[2] = v.z;
-            col[3] = z.x;
-            col[4] = z.y;
-            col[5] = z.z;
-        }
-        b = model.bodies[j].parent;
+            (z.cross(&(p - o)), z.into_owned())
+        };
+        col.copy_from_slice(&[v.x, v.y, v.z, w.x, w.y, w.z]);
     }
 }
 

@@ -77,15 +77,19 @@ pub fn inverse(a: &Mat3) -> Option<Mat3> {
 mod tests {
     use super::*;
 
-    #[test]
-    fn inverse_agrees_with_nalgebra_and_refuses_singular_matrices() {
-        let mut seed = 0x2545f4914f6cdd1d_u64;
-        let mut next = || {
+    /// Uniform numbers in [−0.5, 0.5) from a xorshift generator.
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
             seed ^= seed << 13;
             seed ^= seed >> 7;
             seed ^= seed << 17;
             (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        }
+    }
+
+    #[test]
+    fn inverse_agrees_with_nalgebra_and_refuses_singular_matrices() {
+        let mut next = uniform(0x2545f4914f6cdd1d);
         for _ in 0..200 {
             let m = Mat3::from_fn(|_, _| next());
             let a = m * m.transpose() + Mat3::identity() * 1e-3;
@@ -109,13 +113,7 @@ mod tests {
 
     #[test]
     fn agrees_with_nalgebra_symmetric_eigen() {
-        let mut seed = 0x9e3779b97f4a7c15_u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = uniform(0x9e3779b97f4a7c15);
         for _ in 0..200 {
             let m = Mat3::from_fn(|_, _| next());
             let a = m * m.transpose();

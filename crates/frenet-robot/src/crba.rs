@@ -157,10 +157,13 @@ fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
         };
         // Column-major storage: entry (j, i) at i·n + j.
         m[i * n + i] = mii + armature[i];
-        f[i] = Force {
-            n: n_w + o.cross(&f_w),
-            f: f_w,
-        };
+        if i > 0 {
+            // F_0 is not needed (M_00 is `mii`).
+            f[i] = Force {
+                n: n_w + o.cross(&f_w),
+                f: f_w,
+            };
+        }
         let z = c2.into_owned();
         a[i] = if body.prismatic {
             Motion {

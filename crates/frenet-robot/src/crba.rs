@@ -94,6 +94,22 @@ impl Composite {
         self.h = Vec3::new(h.x, c * h.y - s * h.z, s * h.y + c * h.z);
     }
 
+    /// [`Composite::translate`] for p = (x, y, 0).
+    #[inline(always)]
+    fn translate_xy(&mut self, x: f64, y: f64) {
+        let h = self.h;
+        let m = self.m;
+        let hn = Vec3::new(h.x + m * x, h.y + m * y, h.z);
+        let (gx, gy) = ((h.x + hn.x) * x, (h.y + hn.y) * y);
+        self.xy -= hn.y * x + y * h.x;
+        self.xz -= hn.z * x;
+        self.yz -= hn.z * y;
+        self.xx += gy;
+        self.yy += gx;
+        self.zz += gx + gy;
+        self.h = hn;
+    }
+
     /// About the origin moved to −p (the parent origin, p the child origin in the current
     /// coordinates): Ī' = Ī − m [p]×² − [p]×[h']× − [h']×[p]×, h' = h + m p. The correction
     /// is h' pᵀ + p hᵀ off the diagonal and, with g = h + h', (g·p) − g_a p_a on it.
@@ -180,7 +196,12 @@ fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
             // To the parent: X = (Rx(α) Rz(φ), t).
             ic.rotate_z(sn[i], cs[i]);
             ic.rotate_x(&body.rx);
-            ic.translate(&joint_translation(body, q[i]));
+            // The translation has no z component for a revolute joint.
+            if body.prismatic {
+                ic.translate(&joint_translation(body, q[i]));
+            } else {
+                ic.translate_xy(body.trans.x, body.trans.y);
+            }
         }
     }
     for i in 0..n {

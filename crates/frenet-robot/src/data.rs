@@ -31,9 +31,13 @@ pub struct Data {
     /// [1 or 0]. Filled by [`crate::frame_jacobian`] and [`crate::position_and_jacobian`].
     pub jac: Matrix6xX<f64>,
     /// Rotation of `base_from_body` for every body. Filled by [`crate::forward_kinematics`] (and
-    /// by every algorithm that takes q, see their docs).
+    /// by every algorithm that takes q, see their docs). The body frames are the aligned ones of
+    /// docs/model.md: z = the joint axis, x and y turned about it at load time (modified
+    /// Denavit–Hartenberg); the URDF's link frames are named frames ([`crate::frame_rotation`]).
     pub body_rot: Vec<Mat3>,
-    /// Origin of every body in base coordinates [m]. Filled with `body_rot`.
+    /// Origin of every body in base coordinates [m], on its joint axis but slid along it at load
+    /// time (not always the URDF joint origin; see [`crate::frame_position`] for named frames).
+    /// Filled with `body_rot`.
     pub body_pos: Vec<Vec3>,
 
     // Scratch, grouped by algorithm.

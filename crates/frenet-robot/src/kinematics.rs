@@ -71,12 +71,16 @@ pub(crate) fn placements_n(model: &Model, data: &mut Data, q: &[f64], n: usize) 
                 o += b.rot.column(2) * q[0];
             }
         } else {
-            o += w * joint_translation(b, q[i]);
-            // R Rx(α): columns 1 and 2 mix; then Rz(φ): columns 0 and 1.
+            // R Rx(α): columns 1 and 2 mix; then Rz(φ): columns 0 and 1. The translation has no
+            // z component but along the joint axis (the new z) for a prismatic joint.
             let [ca, sa, ..] = b.rx;
             let (c0, c1, c2) = (w.column(0), w.column(1), w.column(2));
+            o += c0 * b.trans.x + c1 * b.trans.y;
             let y = c1 * ca + c2 * sa;
             let z = c2 * ca - c1 * sa;
+            if b.prismatic {
+                o += z * q[i];
+            }
             let (s, c) = (sn[i], cs[i]);
             let x = c0 * c + y * s;
             let y = y * c - c0 * s;
@@ -87,8 +91,8 @@ pub(crate) fn placements_n(model: &Model, data: &mut Data, q: &[f64], n: usize) 
     }
 }
 
-/// The translation of `parent_from_body` of a body but the first (whose `rot` is Rx(α) Rz(γ))
-/// at joint coordinate `qi`.
+/// The translation of `parent_from_body` of a body but the first (whose `rot` is Rx(α) Rz(γ)
+/// and `trans.z` = 0) at joint coordinate `qi`.
 #[inline(always)]
 pub(crate) fn joint_translation(b: &Body, qi: f64) -> Vec3 {
     if b.prismatic {

@@ -83,7 +83,9 @@ pub(crate) struct Body {
     pub parent: Option<usize>,
     /// Rotation of `parent_from_joint` at q = 0 (joint axis = local z).
     pub rot: Mat3,
-    /// Translation of `parent_from_joint` [m].
+    /// Translation of `parent_from_joint` [m]; its z component is exactly 0 for every body but
+    /// the first (the origins are slid along the joint axes at load time, see
+    /// [`align_body_frames`]).
     pub trans: Vec3,
     /// Whether the joint translates along z (else it rotates about z).
     pub prismatic: bool,
@@ -108,7 +110,10 @@ fn rz(s: f64, c: f64) -> Mat3 {
 /// has no x component: then `rot` of every body but the first is Rx(α) Rz(γ) (modified
 /// Denavit–Hartenberg orientations), stored exactly in that form with (α, γ) in `rx`, `gamma`.
 /// The inertias, the next body's placement and the frames on the body are re-expressed in the
-/// turned frame; the model is the same up to rounding.
+/// turned frame. Then every body origin but the last is slid along its joint axis so that the
+/// next body's origin has no z component (`trans.z` = 0 exactly for every body but the first,
+/// as in Denavit–Hartenberg conventions), with the inertia, the placements and the frames
+/// re-expressed again; the model is the same up to rounding.
 pub(crate) fn align_body_frames(bodies: &mut [Body], frames: &mut [Frame]) {
     use core::f64::consts::{FRAC_PI_2, PI};
     let n = bodies.len();
@@ -151,6 +156,22 @@ pub(crate) fn align_body_frames(bodies: &mut [Body], frames: &mut [Frame]) {
             b.rx = [ca, sa, sa * sa, ca * sa, 2.0 * ca * sa, 1.0 - 2.0 * sa * sa];
             b.gamma = gamma;
         }
+    }
+    // From the tip back: sliding body i by d along its z axis moves its origin in the parent by
+    // d · rot_i e_z and the next origin in its coordinates by −d e_z (body i + 1 already slid).
+    for i in (0..n.saturating_sub(1)).rev() {
+        let d = bodies[i + 1].trans.z;
+        if d != 0.0 {
+            let b = &mut bodies[i];
+            b.trans += b.rot.column(2) * d;
+            b.inertia = b
+                .inertia
+                .in_parent(&Mat3::identity(), &Vec3::new(0.0, 0.0, -d));
+            for f in frames.iter_mut().filter(|f| f.body == Some(i)) {
+                f.trans.z -= d;
+            }
+        }
+        bodies[i + 1].trans.z = 0.0;
     }
 }
 
@@ -322,5 +343,49 @@ impl Model {
     /// Allocates a workspace for this model.
     pub fn new_data(&self) -> Data {
         Data::new(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Mat3, Model, rz};
+    use crate::testing::random_chain;
+
+    /// The Gen3 (both variants) and random chains of 1 to 10 joints (revolute, continuous and
+    /// prismatic, with fixed joints merged).
+    fn models() -> Vec<Model> {
+        let mut models = vec![
+            Model::builtin("kinova-gen3").expect("built-in model"),
+            Model::builtin("kinova-gen3-vision").expect("built-in model"),
+        ];
+        models.extend((0..40u64).map(|seed| random_chain(1 + (seed as usize % 10), seed)));
+        assert!(models.iter().any(|m| m.bodies.iter().any(|b| b.prismatic)));
+        models
+    }
+
+    /// What the kernels rely on after [`super::align_body_frames`]: a serial chain (parent of
+    /// body i is i − 1), every placement but the first exactly Rx(α) Rz(γ) with (α, γ) as stored
+    /// in `rx` / `gamma`, and no z component in its translation (forward kinematics and CRBA
+    /// read only x, y of it and add the joint-axis term for a prismatic joint).
+    #[test]
+    fn aligned_body_frames_are_what_the_kernels_assume() {
+        for model in &models() {
+            let bodies = &model.bodies;
+            assert_eq!(bodies[0].parent, None);
+            assert_eq!(bodies[0].gamma, 0.0);
+            for (i, b) in bodies.iter().enumerate().skip(1) {
+                assert_eq!(b.parent, Some(i - 1));
+                let [ca, sa, sa2, casa, casa2, c2a] = b.rx;
+                assert!((ca * ca + sa * sa - 1.0).abs() < 1e-15);
+                assert_eq!(sa2, sa * sa);
+                assert_eq!(casa, ca * sa);
+                assert_eq!(casa2, 2.0 * ca * sa);
+                assert_eq!(c2a, 1.0 - 2.0 * sa * sa);
+                let rx = Mat3::new(1.0, 0.0, 0.0, 0.0, ca, -sa, 0.0, sa, ca);
+                let (sg, cg) = b.gamma.sin_cos();
+                assert_eq!(b.rot, rx * rz(sg, cg), "body {i}");
+                assert_eq!(b.trans.z, 0.0, "body {i}");
+            }
+        }
     }
 }

@@ -5,9 +5,11 @@
 //!
 //! Kernels run on `frenet_robot::testing::random_chain(n, seed)` for n = 3, 7, 14, 28, 56, with
 //! 64 random (q, q̇, τ) cycling; each figure is the median over batches of 64 calls of the
-//! per-call mean (`Instant` around each batch). The growth exponent is the least-squares slope
-//! of log(cost) against log(n) over n = 7…56, and the local one from 28 to 56. The output table runs the paper case with
-//! output periods 10, 5, 2 and 1 ms, with `record = true` and `false`.
+//! per-call mean (`Instant` around each batch), the smallest of three sweeps over the table (a
+//! burst of load on a shared machine spoils one sweep's figure, not the table). The growth
+//! exponent is the least-squares slope of log(cost) against log(n) over n = 7…56, and the local
+//! one from 28 to 56. The output table runs the paper case with output periods 10, 5, 2 and
+//! 1 ms, alternating runs with `record = false` and `true` (medians of 5 each).
 
 use std::hint::black_box;
 
@@ -17,7 +19,7 @@ use frenet_robot::{
     position_and_jacobian, rnea,
 };
 use frenet_sim::scenario::PAPER_HELIX_TOML;
-use frenet_sim::timing::batched_median_ns;
+use frenet_sim::timing::{batched_median_ns, median};
 use frenet_sim::{Scenario, simulate};
 
 const SIZES: [usize; 5] = [3, 7, 14, 28, 56];
@@ -66,70 +68,77 @@ fn main() {
         .into_iter()
         .chain([("Coriolis matrix", "coriolis_matrix")])
         .collect();
-    let mut table = vec![vec![0.0; SIZES.len()]; kernels.len()];
-    for (c, &n) in SIZES.iter().enumerate() {
-        let model = random_chain(n, 42);
-        let mut data = model.new_data();
-        let tip = model.tip();
-        let mut rng = SplitMix64::new(7);
-        let inputs: Vec<[Vec<f64>; 3]> = (0..64)
-            .map(|_| {
-                [
-                    rng.vector(n, -2.0, 2.0),
-                    rng.vector(n, -1.0, 1.0),
-                    rng.vector(n, -5.0, 5.0),
-                ]
-            })
-            .collect();
-        let inp = |k: usize| &inputs[k % inputs.len()];
-        for (r, (_, name)) in kernels.iter().enumerate() {
-            let d = &mut data;
-            let m = &model;
-            table[r][c] = match *name {
-                "position_and_jacobian" => median_ns(batches, |k| {
-                    black_box(position_and_jacobian(m, d, &inp(k)[0], tip));
-                }),
-                "rnea" => median_ns(batches, |k| {
-                    let [q, v, a] = inp(k);
-                    rnea(m, d, q, v, a);
-                    black_box(d.tau[0]);
-                }),
-                "nonlinear_effects" => median_ns(batches, |k| {
-                    let [q, v, _] = inp(k);
-                    nonlinear_effects(m, d, q, v);
-                    black_box(d.nle[0]);
-                }),
-                "crba" => median_ns(batches, |k| {
-                    crba(m, d, &inp(k)[0]);
-                    black_box(d.m[(0, 0)]);
-                }),
-                "mass_matrix_and_bias" => median_ns(batches, |k| {
-                    let [q, v, _] = inp(k);
-                    mass_matrix_and_bias(m, d, q, v);
-                    black_box(d.m[(0, 0)]);
-                }),
-                "aba_articulated" => median_ns(batches, |k| {
-                    let [q, v, tau] = inp(k);
-                    aba_articulated(m, d, q, v, tau);
-                    black_box(d.q_ddot[0]);
-                }),
-                "aba" => median_ns(batches, |k| {
-                    let [q, v, tau] = inp(k);
-                    aba(m, d, q, v, tau);
-                    black_box(d.q_ddot[0]);
-                }),
-                "coriolis_matrix" => median_ns(batches, |k| {
-                    let [q, v, _] = inp(k);
-                    coriolis_matrix(m, d, q, v);
-                    black_box(d.c[(0, 0)]);
-                }),
-                _ => unreachable!("every kernel name is matched"),
-            };
+    // Three sweeps over all (size, kernel) cells, keeping each cell's smallest median: a burst of
+    // load on a shared machine then spoils one sweep's cell, not the table.
+    let rounds = if quick { 1 } else { 3 };
+    let mut table = vec![vec![f64::INFINITY; SIZES.len()]; kernels.len()];
+    for _ in 0..rounds {
+        for (c, &n) in SIZES.iter().enumerate() {
+            let model = random_chain(n, 42);
+            let mut data = model.new_data();
+            let tip = model.tip();
+            let mut rng = SplitMix64::new(7);
+            let inputs: Vec<[Vec<f64>; 3]> = (0..64)
+                .map(|_| {
+                    [
+                        rng.vector(n, -2.0, 2.0),
+                        rng.vector(n, -1.0, 1.0),
+                        rng.vector(n, -5.0, 5.0),
+                    ]
+                })
+                .collect();
+            let inp = |k: usize| &inputs[k % inputs.len()];
+            for (r, (_, name)) in kernels.iter().enumerate() {
+                let d = &mut data;
+                let m = &model;
+                let ns = match *name {
+                    "position_and_jacobian" => median_ns(batches, |k| {
+                        black_box(position_and_jacobian(m, d, &inp(k)[0], tip));
+                    }),
+                    "rnea" => median_ns(batches, |k| {
+                        let [q, v, a] = inp(k);
+                        rnea(m, d, q, v, a);
+                        black_box(d.tau[0]);
+                    }),
+                    "nonlinear_effects" => median_ns(batches, |k| {
+                        let [q, v, _] = inp(k);
+                        nonlinear_effects(m, d, q, v);
+                        black_box(d.nle[0]);
+                    }),
+                    "crba" => median_ns(batches, |k| {
+                        crba(m, d, &inp(k)[0]);
+                        black_box(d.m[(0, 0)]);
+                    }),
+                    "mass_matrix_and_bias" => median_ns(batches, |k| {
+                        let [q, v, _] = inp(k);
+                        mass_matrix_and_bias(m, d, q, v);
+                        black_box(d.m[(0, 0)]);
+                    }),
+                    "aba_articulated" => median_ns(batches, |k| {
+                        let [q, v, tau] = inp(k);
+                        aba_articulated(m, d, q, v, tau);
+                        black_box(d.q_ddot[0]);
+                    }),
+                    "aba" => median_ns(batches, |k| {
+                        let [q, v, tau] = inp(k);
+                        aba(m, d, q, v, tau);
+                        black_box(d.q_ddot[0]);
+                    }),
+                    "coriolis_matrix" => median_ns(batches, |k| {
+                        let [q, v, _] = inp(k);
+                        coriolis_matrix(m, d, q, v);
+                        black_box(d.c[(0, 0)]);
+                    }),
+                    _ => unreachable!("every kernel name is matched"),
+                };
+                table[r][c] = table[r][c].min(ns);
+            }
         }
     }
 
     println!(
-        "Cost per call [ns] on random serial chains (median of {batches} batches of {BATCH} calls)\n"
+        "Cost per call [ns] on random serial chains (median of {batches} batches of {BATCH} calls, \
+         smallest of {rounds} sweeps)\n"
     );
     print!("| kernel | function |");
     for n in SIZES {
@@ -167,20 +176,20 @@ fn main() {
         let text = PAPER_HELIX_TOML.replacen("every = 0.001", &format!("every = {every}"), 1);
         Scenario::from_toml(&text, "scaling", "paper", None).expect("valid edit of the paper case")
     };
-    let wall = |s: &Scenario, record: bool| {
-        let mut v: Vec<(f64, u64)> = (0..runs)
-            .map(|_| {
-                let r = simulate(s, record, &mut |_| {});
-                (r.stats.wall_time, r.stats.samples)
-            })
-            .collect();
-        v.sort_by(|a, b| a.0.total_cmp(&b.0));
-        v[v.len() / 2]
+    // Runs without and with recording alternate, so that a burst of load hits both alike.
+    let walls = |s: &Scenario| {
+        let (mut bare, mut rec, mut samples) = (Vec::new(), Vec::new(), 0);
+        for _ in 0..runs {
+            bare.push(simulate(s, false, &mut |_| {}).stats.wall_time);
+            let r = simulate(s, true, &mut |_| {});
+            rec.push(r.stats.wall_time);
+            samples = r.stats.samples;
+        }
+        (median(&mut bare), median(&mut rec), samples)
     };
     for every in [0.01, 0.005, 0.002, 0.001] {
         let s = paper(every);
-        let (bare, _) = wall(&s, false);
-        let (w, samples) = wall(&s, true);
+        let (bare, w, samples) = walls(&s);
         println!(
             "| {:.0} ms | {samples} | {:.1} | {:.1} | {:.0} | {:.0} |",
             every * 1e3,

@@ -1,9 +1,10 @@
 //! Runs one algorithm in a loop, for `perf stat` / `valgrind --tool=callgrind`:
-//! `cargo run --profile bench -p frenet-robot --example loop_one -- crba 1000000`.
+//! `cargo run --profile bench -p frenet-robot --example loop_one -- crba 1000000 [N]`: on the
+//! Gen3, or with N on `testing::random_chain(N, 42)`.
 
 use std::hint::black_box;
 
-use frenet_robot::testing::SplitMix64;
+use frenet_robot::testing::{SplitMix64, random_chain};
 use frenet_robot::{
     Model, aba, coriolis_matrix, crba, forward_dynamics_crba, mass_matrix_and_bias,
     nonlinear_effects, position_and_jacobian, rnea,
@@ -16,14 +17,18 @@ fn main() {
         .get(2)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1_000_000);
-    let model = Model::builtin("kinova-gen3").expect("built-in model");
+    let model = match args.get(3).and_then(|s| s.parse().ok()) {
+        Some(n) => random_chain(n, 42),
+        None => Model::builtin("kinova-gen3").expect("built-in model"),
+    };
+    let n = model.nq();
     let mut d = model.new_data();
     let tip = model.tip();
     let mut rng = SplitMix64::new(7);
-    let q = rng.vector(7, -2.0, 2.0);
-    let v = rng.vector(7, -1.0, 1.0);
-    let a = rng.vector(7, -1.0, 1.0);
-    let tau = rng.vector(7, -5.0, 5.0);
+    let q = rng.vector(n, -2.0, 2.0);
+    let v = rng.vector(n, -1.0, 1.0);
+    let a = rng.vector(n, -1.0, 1.0);
+    let tau = rng.vector(n, -5.0, 5.0);
     let mut acc = 0.0;
     for _ in 0..iters {
         let (q, v) = (black_box(&q), black_box(&v));

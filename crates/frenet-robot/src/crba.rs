@@ -7,7 +7,7 @@ use crate::fixed::with_known_len;
 use crate::kinematics::{joint_translation, placements_n};
 use crate::math::Vec3;
 use crate::model::Model;
-use crate::spatial::{Force, Inertia, Motion};
+use crate::spatial::{Force, Inertia};
 
 /// The joint-space inertia matrix M(q) of eq. (8) [kg·m², kg·m, kg] at `q`, armature added to the
 /// diagonal. Composite inertias I^c_i are accumulated from the tip to the base in body
@@ -138,7 +138,7 @@ fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
     placements_n(model, data, q, n);
     let (sn, cs) = (&data.sn[..n], &data.cs[..n]);
     let (body_rot, body_pos) = (&data.body_rot[..n], &data.body_pos[..n]);
-    let (f, a) = (&mut data.f[..n], &mut data.a[..n]);
+    let (f, s_soa) = (&mut data.f[..n], &mut data.s_soa[..6 * n]);
     let m = &mut data.m.as_mut_slice()[..n * n];
     // Backward: the composite inertia in body coordinates as a running value.
     let mut ic = Composite {
@@ -180,18 +180,17 @@ fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
                 f: f_w,
             };
         }
+        // S_i = (0, z) for a prismatic joint, (z, o × z) for a revolute one, component k at
+        // k·n + i (two rows j form one register in the products below).
         let z = c2.into_owned();
-        a[i] = if body.prismatic {
-            Motion {
-                w: Vec3::zeros(),
-                v: z,
-            }
+        let (w, v) = if body.prismatic {
+            (Vec3::zeros(), z)
         } else {
-            Motion {
-                w: z,
-                v: o.cross(&z),
-            }
+            (z, o.cross(&z))
         };
+        for (k, x) in [w.x, w.y, w.z, v.x, v.y, v.z].into_iter().enumerate() {
+            s_soa[k * n + i] = x;
+        }
         if i > 0 {
             // To the parent: X = (Rx(α) Rz(φ), t).
             ic.rotate_z(sn[i], cs[i]);
@@ -204,12 +203,33 @@ fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
             }
         }
     }
-    for i in 0..n {
+    // M_ji = S_jᵀ F_i for j < i, two rows j at a time from the rows of `s_soa` (one register
+    // per pair), into column i of M (contiguous in column-major storage) and its mirror.
+    for i in 1..n {
         let fw = f[i];
-        for j in 0..i {
-            let mji = a[j].dot(&fw);
-            m[i * n + j] = mji;
-            m[j * n + i] = mji;
+        let fi = [fw.n.x, fw.n.y, fw.n.z, fw.f.x, fw.f.y, fw.f.z];
+        let rows: [&[f64]; 6] = core::array::from_fn(|k| &s_soa[k * n..k * n + i]);
+        let dot = |j: usize| {
+            let mut acc = rows[0][j] * fi[0];
+            for k in 1..6 {
+                acc += rows[k][j] * fi[k];
+            }
+            acc
+        };
+        let (lower, rest) = m.split_at_mut(i * n);
+        let col = &mut rest[..i];
+        for jp in 0..i / 2 {
+            let j = 2 * jp;
+            let (a, b) = (dot(j), dot(j + 1));
+            col[j] = a;
+            col[j + 1] = b;
+            lower[j * n + i] = a;
+            lower[(j + 1) * n + i] = b;
+        }
+        if i % 2 == 1 {
+            let a = dot(i - 1);
+            col[i - 1] = a;
+            lower[(i - 1) * n + i] = a;
         }
     }
     data.stamp_kinematics(q);

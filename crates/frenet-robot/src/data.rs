@@ -67,6 +67,9 @@ pub struct Data {
     pub(crate) bc6: Vec<Matrix6<f64>>,
     /// World-frame joint motion subspaces (fused mass matrix and bias).
     pub(crate) s: Vec<Motion>,
+    /// CRBA: the base-frame joint motion subspaces component by component (entry k·n + j is
+    /// component k of S_j), so that a column of M is formed for two rows at a time.
+    pub(crate) s_soa: Vec<f64>,
     /// The joint coordinates at which `body_rot` / `body_pos` were last filled by this crate,
     /// valid if `fk_valid` (see [`Data::kinematics_at`]).
     pub(crate) fk_q: Vec<f64>,
@@ -110,6 +113,7 @@ impl Data {
             ic6: vec![Matrix6::zeros(); n],
             bc6: vec![Matrix6::zeros(); n],
             s: vec![Motion::default(); n],
+            s_soa: vec![0.0; 6 * n],
             fk_q: vec![0.0; n],
             fk_valid: false,
             sn: vec![0.0; n],

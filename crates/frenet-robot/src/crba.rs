@@ -188,9 +188,7 @@ fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
         } else {
             (z, o.cross(&z))
         };
-        for (k, x) in [w.x, w.y, w.z, v.x, v.y, v.z].into_iter().enumerate() {
-            s_soa[k * n + i] = x;
-        }
+        store_subspace(s_soa, n, i, &w, &v);
         if i > 0 {
             // To the parent: X = (Rx(α) Rz(φ), t).
             ic.rotate_z(sn[i], cs[i]);
@@ -203,34 +201,54 @@ fn crba_n(model: &Model, data: &mut Data, q: &[f64], n: usize) {
             }
         }
     }
-    // M_ji = S_jᵀ F_i for j < i, two rows j at a time from the rows of `s_soa` (one register
-    // per pair), into column i of M (contiguous in column-major storage) and its mirror.
     for i in 1..n {
         let fw = f[i];
-        let fi = [fw.n.x, fw.n.y, fw.n.z, fw.f.x, fw.f.y, fw.f.z];
-        let rows: [&[f64]; 6] = core::array::from_fn(|k| &s_soa[k * n..k * n + i]);
-        let dot = |j: usize| {
-            let mut acc = rows[0][j] * fi[0];
-            for k in 1..6 {
-                acc += rows[k][j] * fi[k];
-            }
-            acc
-        };
-        let (lower, rest) = m.split_at_mut(i * n);
-        let col = &mut rest[..i];
-        for jp in 0..i / 2 {
-            let j = 2 * jp;
-            let (a, b) = (dot(j), dot(j + 1));
-            col[j] = a;
-            col[j + 1] = b;
-            lower[j * n + i] = a;
-            lower[(j + 1) * n + i] = b;
-        }
-        if i % 2 == 1 {
-            let a = dot(i - 1);
-            col[i - 1] = a;
-            lower[(i - 1) * n + i] = a;
-        }
+        off_diagonal_column(
+            m,
+            s_soa,
+            n,
+            i,
+            &[fw.n.x, fw.n.y, fw.n.z, fw.f.x, fw.f.y, fw.f.z],
+        );
     }
     data.stamp_kinematics(q);
+}
+
+/// Component `k` of the joint subspace S_j, (w, v), stored at `k·n + j` of `s_soa` (rows of
+/// components, for [`off_diagonal_column`]).
+#[inline(always)]
+fn store_subspace(s_soa: &mut [f64], n: usize, j: usize, w: &Vec3, v: &Vec3) {
+    for (k, x) in [w.x, w.y, w.z, v.x, v.y, v.z].into_iter().enumerate() {
+        s_soa[k * n + j] = x;
+    }
+}
+
+/// M_ji = S_jᵀ F_i for j < i into column i of the column-major n×n `m` (contiguous) and its
+/// mirror row i, F_i = `fi` = (n, f) and S_j in `s_soa` as rows of components: two rows j at a
+/// time, one register per pair.
+#[inline(always)]
+fn off_diagonal_column(m: &mut [f64], s_soa: &[f64], n: usize, i: usize, fi: &[f64; 6]) {
+    let rows: [&[f64]; 6] = core::array::from_fn(|k| &s_soa[k * n..k * n + i]);
+    let dot = |j: usize| {
+        let mut acc = rows[0][j] * fi[0];
+        for k in 1..6 {
+            acc += rows[k][j] * fi[k];
+        }
+        acc
+    };
+    let (lower, rest) = m.split_at_mut(i * n);
+    let col = &mut rest[..i];
+    for jp in 0..i / 2 {
+        let j = 2 * jp;
+        let (a, b) = (dot(j), dot(j + 1));
+        col[j] = a;
+        col[j + 1] = b;
+        lower[j * n + i] = a;
+        lower[(j + 1) * n + i] = b;
+    }
+    if i % 2 == 1 {
+        let a = dot(i - 1);
+        col[i - 1] = a;
+        lower[(i - 1) * n + i] = a;
+    }
 }

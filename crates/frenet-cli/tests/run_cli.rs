@@ -118,6 +118,70 @@ fn run_writes_every_output_and_refuses_to_overwrite() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `--force` replaces an earlier result only: a directory holding anything else, a file, or a
+/// path without a name of its own is refused before the run and keeps everything it held.
+#[test]
+fn force_never_deletes_what_is_not_a_result() {
+    let dir = scratch("force");
+    let precious = dir.join("sources");
+    std::fs::create_dir_all(precious.join("sub")).unwrap();
+    std::fs::write(precious.join("sub/keep.txt"), "precious").unwrap();
+    let file = dir.join("notes.txt");
+    std::fs::write(&file, "notes").unwrap();
+    for target in [&precious, &file] {
+        let t = target.display().to_string();
+        let (r, _) = frenet(&[
+            "run",
+            "--out",
+            &t,
+            "--duration",
+            "0.05",
+            "--no-plots",
+            "--force",
+            "-q",
+        ]);
+        let msg = format!("{:#}", r.unwrap_err());
+        assert!(msg.contains(&t), "{msg}");
+        assert!(
+            msg.contains("not a frenet result") || msg.contains("not a directory"),
+            "{msg}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_to_string(precious.join("sub/keep.txt")).unwrap(),
+        "precious"
+    );
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "notes");
+    // Only paths inside the scratch directory, so that a regression cannot delete anything else.
+    let (up1, up2) = (precious.join("sub/.."), precious.join("sub/x/../.."));
+    for target in [up1.display().to_string(), up2.display().to_string()] {
+        let target = target.as_str();
+        let (r, _) = frenet(&[
+            "run",
+            "--out",
+            target,
+            "--duration",
+            "0.05",
+            "--no-plots",
+            "--force",
+            "-q",
+        ]);
+        let msg = format!("{:#}", r.unwrap_err());
+        assert!(
+            msg.contains("names a directory of its own"),
+            "{target}: {msg}"
+        );
+    }
+    // Nothing was staged beside the refused targets.
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn a_bad_scenario_writes_nothing() {
     let dir = scratch("bad");

@@ -447,7 +447,7 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     let dir = args.out.clone().unwrap_or_else(|| {
         PathBuf::from("out").join(format!("compare-{}-vs-{}", a.label, b.label))
     });
-    let staged = StagedDir::create(&dir, args.force)?;
+    let staged = StagedDir::create(&dir, args.force, "compare.json")?;
     let json = CompareJson {
         a: InputJson {
             label: &a.label,

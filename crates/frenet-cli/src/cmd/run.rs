@@ -62,7 +62,7 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&scenario.name));
     // Refuse before running anything.
-    let staged = StagedDir::create(&dir, args.force)?;
+    let staged = StagedDir::create(&dir, args.force, "summary.json")?;
 
     let show_progress = !args.quiet && std::io::stderr().is_terminal();
     let bar = show_progress.then(|| {

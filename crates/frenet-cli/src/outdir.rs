@@ -289,7 +289,7 @@ mod tests {
     #[test]
     fn paths_without_a_name_are_refused() {
         for p in [".", "..", "/", "out/.."] {
-            let err = super::target_name(Path::new(p)).err().expect(p);
+            let err = super::target_name(Path::new(p)).expect_err(p);
             assert!(err.to_string().contains("names a directory"), "{p}: {err}");
         }
         assert_eq!(super::target_name(Path::new("out/run/")).unwrap(), "run");

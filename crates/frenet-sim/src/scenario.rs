@@ -321,6 +321,14 @@ pub struct Built {
 }
 
 impl Scenario {
+    /// Refuses a scenario that asks for more than [`MAX_STEPS`] integration steps or
+    /// [`MAX_SAMPLES`] recorded samples (checked at load; call it again after changing
+    /// `duration` or `every` by hand). The message names the field.
+    pub fn check_size(&self) -> Result<(), String> {
+        check_size(self.duration, self.control, self.integrator, self.every)
+            .map_err(|(field, m)| format!("{field}: {m}"))
+    }
+
     /// Reads and validates a scenario file.
     pub fn from_file(file: &FsPath) -> Result<Scenario, ScenarioError> {
         let shown = file.display().to_string();
@@ -388,6 +396,56 @@ fn check_finite(field: &str, x: f64) -> Result<f64, String> {
     } else {
         Err(format!("{field}: expected a finite number, found {x}"))
     }
+}
+
+/// The most fixed steps (or plant substeps) a scenario may ask for: at ≈ 1 µs a step, about
+/// a quarter of an hour of computing.
+pub const MAX_STEPS: f64 = 1e9;
+/// The most recorded samples a scenario may ask for: each holds ≈ 65 numbers in memory until
+/// the run ends (≈ 2.6 GB at this bound).
+pub const MAX_SAMPLES: f64 = 5e6;
+
+/// Refuses a duration, step, control rate or output period that asks for more than
+/// [`MAX_STEPS`] steps or [`MAX_SAMPLES`] samples (a typo such as `duration = 1e30` would
+/// otherwise run for ever or fill the memory).
+fn check_size(
+    duration: f64,
+    control: ControlMode,
+    integrator: IntegratorKind,
+    every: f64,
+) -> Result<(), (String, String)> {
+    let steps = match (control, integrator) {
+        (ControlMode::Sampled { rate, substeps }, _) => Some((
+            "simulation.control_rate",
+            duration * rate * f64::from(substeps),
+        )),
+        (_, IntegratorKind::SemiImplicit { step } | IntegratorKind::Rk4 { step }) => {
+            Some(("simulation.step", duration / step))
+        }
+        _ => None,
+    };
+    if let Some((field, n)) = steps
+        && n > MAX_STEPS
+    {
+        return Err((
+            field.to_string(),
+            format!(
+                "{duration} s would take {n:.3e} integration steps, expected at most {MAX_STEPS:.0e} \
+                 (a shorter simulation.duration or a longer step)"
+            ),
+        ));
+    }
+    let samples = duration / every;
+    if samples > MAX_SAMPLES {
+        return Err((
+            "output.every".to_string(),
+            format!(
+                "{duration} s every {every} s would record {samples:.3e} samples, expected at most \
+                 {MAX_SAMPLES:.0e} (a longer output.every or a shorter simulation.duration)"
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn positive(field: &str, x: f64) -> Result<f64, (String, String)> {
@@ -632,8 +690,34 @@ fn resolve_inner(
             ));
         }
     };
+    // `step` is the fixed step of the continuous-control methods only: refused where it would be
+    // ignored, so that summary.json never records a step that was not used.
+    if sim.step.is_some() {
+        if matches!(control, ControlMode::Sampled { .. }) {
+            return Err(f(
+                "simulation.step",
+                "not used with `control = \"sampled\"`: the plant step is 1 / (control_rate · \
+                 substeps)"
+                    .into(),
+            ));
+        }
+        if sim.integrator.as_deref() == Some("radau5") {
+            return Err(f(
+                "simulation.step",
+                "not used with `integrator = \"radau5\"`, which chooses its steps from rtol and atol"
+                    .into(),
+            ));
+        }
+    }
     let integrator = match (sim.integrator.as_deref(), control) {
-        (Some("rk4"), _) | (None, ControlMode::Sampled { .. }) => IntegratorKind::Rk4 { step },
+        (_, ControlMode::Sampled { rate, substeps })
+            if matches!(sim.integrator.as_deref(), None | Some("rk4")) =>
+        {
+            IntegratorKind::Rk4 {
+                step: 1.0 / (rate * f64::from(substeps)),
+            }
+        }
+        (Some("rk4"), _) => IntegratorKind::Rk4 { step },
         (Some(other), ControlMode::Sampled { .. }) => {
             return Err(f(
                 "simulation.integrator",
@@ -689,6 +773,7 @@ fn resolve_inner(
             format!("the sample period {every} s is longer than the duration {duration} s"),
         ));
     }
+    check_size(duration, control, integrator, every)?;
     // [plant]
     let pl = &raw.plant;
     let (mut plant_model, plant_robot) = match (&pl.model, &pl.urdf) {

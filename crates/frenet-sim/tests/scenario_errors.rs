@@ -166,6 +166,67 @@ fn wrong_types_and_names_are_refused() {
     assert_names(&refuse(&[("[simulation]", "[simulation\n")]), &["(syntax)"]);
 }
 
+/// A step that would be ignored is refused, and so is work beyond any reason (a typo such as
+/// `duration = 1e30` would otherwise run for ever or fill the memory).
+#[test]
+fn ignored_steps_and_absurd_sizes_are_refused() {
+    assert_names(
+        &refuse(&[(
+            "integrator = \"semi-implicit\"",
+            "control = \"sampled\"\ncontrol_rate = 1000.0",
+        )]),
+        &["simulation.step", "sampled"],
+    );
+    assert_names(
+        &refuse(&[("\"semi-implicit\"", "\"radau5\"")]),
+        &["simulation.step", "radau5"],
+    );
+    assert_names(
+        &refuse(&[("duration = 30.0", "duration = 1e30")]),
+        &["simulation.step", "1e9"],
+    );
+    assert_names(
+        &refuse(&[
+            ("step = 0.001", "step = 1e-30"),
+            ("every = 0.001", "every = 0.01"),
+        ]),
+        &["simulation.step", "integration steps"],
+    );
+    assert_names(
+        &refuse(&[(
+            "integrator = \"semi-implicit\"\nstep = 0.001",
+            "control = \"sampled\"\ncontrol_rate = 1e30",
+        )]),
+        &["simulation.control_rate", "integration steps"],
+    );
+    assert_names(
+        &refuse(&[(
+            "integrator = \"semi-implicit\"\nstep = 0.001",
+            "control = \"sampled\"\nsubsteps = 4000000000",
+        )]),
+        &["simulation.control_rate", "integration steps"],
+    );
+    // 10⁴ s at 1 ms: 10⁷ steps are fine, 10⁷ samples are not.
+    assert_names(
+        &refuse(&[("duration = 30.0", "duration = 1e4")]),
+        &["output.every", "samples", "5e6"],
+    );
+    let ok = PAPER_HELIX_TOML
+        .replace("duration = 30.0", "duration = 1e4")
+        .replace("every = 0.001", "every = 0.01");
+    Scenario::from_toml(&ok, "ok.toml", "ok", None).expect("10⁶ samples, 10⁷ steps");
+    // The sampled controller records the plant step it uses.
+    let sampled = PAPER_HELIX_TOML.replace(
+        "integrator = \"semi-implicit\"\nstep = 0.001",
+        "control = \"sampled\"\ncontrol_rate = 1000.0\nsubsteps = 4",
+    );
+    let s = Scenario::from_toml(&sampled, "s.toml", "s", None).expect("sampled");
+    assert_eq!(
+        s.integrator,
+        frenet_sim::scenario::IntegratorKind::Rk4 { step: 2.5e-4 }
+    );
+}
+
 #[test]
 fn bad_paths_are_refused_with_the_path_field() {
     assert_names(&refuse(&[("\na = 0.5", "\na = -0.5")]), &["path", "a"]);

@@ -51,6 +51,9 @@ pub fn load_scenario(file: Option<&Path>, duration: Option<f64>) -> anyhow::Resu
             );
         }
         scenario.duration = d;
+        scenario
+            .check_size()
+            .map_err(|m| anyhow::anyhow!("--duration {d}: {m}"))?;
     }
     Ok(scenario)
 }

@@ -8,13 +8,13 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum PathError {
     /// The file could not be read.
-    #[error("{file}: cannot read: {source}")]
+    #[error("{file}: cannot read: {error}")]
     Io {
         /// The file.
         file: PathBuf,
         /// The I/O error.
-        #[source]
-        source: std::io::Error,
+        // In the message, not a `source()`: the chain printers would repeat it.
+        error: std::io::Error,
     },
     /// The file is not valid TOML, has no `[path]` table, or a field has a wrong type or value.
     #[error("{file}: {field}: {message}")]

@@ -62,9 +62,9 @@ pub fn parse_path_toml(text: &str, file: &std::path::Path) -> Result<PathSpec, P
 /// Reads a TOML file, takes its `[path]` table and builds the path. Errors name the file and
 /// the field.
 pub fn load_path_file(file: &std::path::Path) -> Result<Path, PathError> {
-    let text = std::fs::read_to_string(file).map_err(|source| PathError::Io {
+    let text = std::fs::read_to_string(file).map_err(|error| PathError::Io {
         file: file.to_path_buf(),
-        source,
+        error,
     })?;
     let spec = parse_path_toml(&text, file)?;
     spec.build().map_err(|e| match e {

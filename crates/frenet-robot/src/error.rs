@@ -4,11 +4,11 @@
 #[derive(Debug, thiserror::Error)]
 pub enum RobotError {
     /// The URDF file could not be read.
-    #[error("cannot read URDF file '{path}': {source}")]
+    #[error("cannot read URDF file '{path}': {error}")]
     Io {
         path: String,
-        #[source]
-        source: std::io::Error,
+        // In the message, not a `source()`: the chain printers would repeat it.
+        error: std::io::Error,
     },
     /// The URDF text is not valid XML or not a valid URDF document.
     #[error("{origin}: invalid URDF: {message}")]

@@ -22,9 +22,9 @@ impl Model {
     /// Loads the serial chain from the root link of a URDF file to the link or joint `tip`
     /// (default: the last link of the chain).
     pub fn from_urdf_file(path: &Path, tip: Option<&str>) -> Result<Model, RobotError> {
-        let text = std::fs::read_to_string(path).map_err(|source| RobotError::Io {
+        let text = std::fs::read_to_string(path).map_err(|error| RobotError::Io {
             path: path.display().to_string(),
-            source,
+            error,
         })?;
         from_urdf_text(&text, tip, &format!("file '{}'", path.display()))
     }

@@ -390,11 +390,11 @@ impl Scenario {
     }
 }
 
-fn check_finite(field: &str, x: f64) -> Result<f64, String> {
+fn check_finite(x: f64) -> Result<f64, String> {
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(format!("{field}: expected a finite number, found {x}"))
+        Err(format!("expected a finite number, found {x}"))
     }
 }
 
@@ -499,7 +499,7 @@ fn joint_vector(
     v.iter()
         .enumerate()
         .map(|(i, x)| {
-            check_finite(&format!("{field}[{i}]"), *x)
+            check_finite(*x)
                 .map(|x| x * scale)
                 .map_err(|m| (format!("{field}[{i}]"), m))
         })
@@ -592,7 +592,17 @@ fn resolve_inner(
         None => vec![0.0; n],
     };
     // [path]
-    let path = raw.path.build().map_err(|e| f("path", e.to_string()))?;
+    // A path error's message starts with its own field (`path.waypoints[3]: …`, see
+    // frenet_path::PathError): that becomes the field, so that it is not named twice.
+    let path = raw.path.build().map_err(|e| {
+        let m = e.to_string();
+        match m.split_once(": ") {
+            Some((field, rest)) if field.starts_with("path") && !field.contains(' ') => {
+                (field.to_string(), rest.to_string())
+            }
+            _ => ("path".to_string(), m),
+        }
+    })?;
     // [controller]
     let kin = &raw.controller.kinematic;
     let k_k_v = list("controller.kinematic.k_k", &kin.k_k, 3, true)?;
@@ -600,7 +610,7 @@ fn resolve_inner(
     let vec3 = |field: &str, v: Option<[f64; 3]>| -> Result<[f64; 3], Field> {
         let v = v.unwrap_or([0.0; 3]);
         for (i, x) in v.iter().enumerate() {
-            check_finite(field, *x).map_err(|m| (format!("{field}[{i}]"), m))?;
+            check_finite(*x).map_err(|m| (format!("{field}[{i}]"), m))?;
         }
         Ok(v)
     };

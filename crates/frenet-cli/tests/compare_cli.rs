@@ -180,6 +180,49 @@ fn mismatches_are_refused_with_a_clear_message() {
         ],
         &["--scenario"],
     );
+    // An input that does not exist is named as such.
+    let missing = s(&dir.join("no-such-run"));
+    refuse(
+        vec![
+            "compare".into(),
+            s(&run_dir),
+            missing.clone(),
+            "--out".into(),
+            out.clone(),
+        ],
+        &[&missing, "no such run directory or log file"],
+    );
+    // A run directory whose time column goes back, or whose CSV holds no joint columns.
+    let csv = std::fs::read_to_string(run_dir.join("timeseries.csv")).unwrap();
+    for (name, text, needle) in [
+        (
+            "back",
+            csv.replacen("\n0.008,", "\n0.1,", 1),
+            "time must increase strictly",
+        ),
+        ("garbage", "garbage\n1\n2\n".to_string(), "no column 't'"),
+        (
+            "no-joints",
+            "t,x\n0,1\n1,2\n".to_string(),
+            "no joint columns",
+        ),
+    ] {
+        assert_ne!(text, csv, "test bug: {name} left the CSV as it was");
+        let bad = dir.join(name);
+        std::fs::create_dir_all(&bad).unwrap();
+        std::fs::copy(run_dir.join("summary.json"), bad.join("summary.json")).unwrap();
+        std::fs::write(bad.join("timeseries.csv"), text).unwrap();
+        refuse(
+            vec![
+                "compare".into(),
+                s(&run_dir),
+                s(&bad),
+                "--out".into(),
+                out.clone(),
+            ],
+            &[name, needle],
+        );
+    }
     // Joint counts.
     let text = std::fs::read_to_string(&log).unwrap();
     let six: String = text

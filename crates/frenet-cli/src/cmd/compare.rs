@@ -52,6 +52,25 @@ struct Input {
     bounds: Option<(Vec<f64>, f64)>,
 }
 
+/// The column `t` of an input: present, at least 2 rows, strictly increasing.
+fn check_time<'t>(shown: &str, table: &'t Table) -> anyhow::Result<&'t [f64]> {
+    let Some(t) = table.get("t") else {
+        bail!("{shown}: no column 't' (time [s])")
+    };
+    if table.rows() < 2 {
+        bail!("{shown}: expected at least 2 rows, found {}", table.rows());
+    }
+    if let Some(i) = t.windows(2).position(|w| w[1] <= w[0]) {
+        bail!(
+            "{shown}: column 't': time must increase strictly, but line {} has t = {} after {}",
+            i + 3,
+            t[i + 1],
+            t[i]
+        );
+    }
+    Ok(t)
+}
+
 fn load_run_dir(dir: &Path) -> anyhow::Result<Input> {
     let csv = dir.join("timeseries.csv");
     let summary = dir.join("summary.json");
@@ -62,6 +81,11 @@ fn load_run_dir(dir: &Path) -> anyhow::Result<Input> {
         );
     }
     let table = Table::read_csv(&csv)?;
+    let shown = csv.display().to_string();
+    check_time(&shown, &table)?;
+    if table.joints() == 0 {
+        bail!("{shown}: no joint columns q1, q2, … (not a timeseries.csv written by frenet run)");
+    }
     let text = std::fs::read_to_string(&summary)
         .with_context(|| format!("cannot read {}", summary.display()))?;
     let json: serde_json::Value = serde_json::from_str(&text)
@@ -101,20 +125,7 @@ fn load_log(file: &Path, scenario: Option<&Scenario>) -> anyhow::Result<Input> {
         }
     }
     let n = scenario.n();
-    let Some(t) = log.get("t") else {
-        bail!("{shown}: no column 't' (time [s])")
-    };
-    if log.rows() < 2 {
-        bail!("{shown}: expected at least 2 rows, found {}", log.rows());
-    }
-    if let Some(i) = t.windows(2).position(|w| w[1] <= w[0]) {
-        bail!(
-            "{shown}: column 't': time must increase strictly, but line {} has t = {} after {}",
-            i + 3,
-            t[i + 1],
-            t[i]
-        );
-    }
+    let t = check_time(&shown, &log)?;
     let found = log.joints();
     if found != n {
         bail!(
@@ -321,8 +332,10 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     let load = |p: &Path| {
         if p.is_dir() {
             load_run_dir(p)
-        } else {
+        } else if p.exists() {
             load_log(p, scenario.as_ref())
+        } else {
+            bail!("{}: no such run directory or log file", p.display())
         }
     };
     let mut a = load(&args.a)?;

@@ -151,5 +151,11 @@ fn urdf_files_and_tips() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("--tip") && e.contains("nowhere"), "{e}");
+    // A built-in robot's tip must be moved by its last joint, as a URDF's must.
+    let e = output(&["info", "--tip", "base_link"])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("base_link") && e.contains("last joint"), "{e}");
+    assert!(output(&["info", "--tip", "bracelet_link"]).is_ok());
     std::fs::remove_dir_all(&dir).ok();
 }

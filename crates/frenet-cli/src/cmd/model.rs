@@ -68,6 +68,19 @@ fn load(args: &RobotArgs) -> anyhow::Result<(Model, FrameId)> {
     let frame = match &args.tip {
         None => model.tip(),
         Some(name) => match model.frame_id(name) {
+            // As for a URDF, whose every movable joint must lie on the chain to the tip.
+            Some(id) if model.frames()[id.0].body != Some(model.nq() - 1) => bail!(
+                "--tip {name}: every joint of robot '{}' must lie between the base and the tip, \
+                 but '{name}' is not moved by its last joint (frames on the last link: {})",
+                model.name(),
+                model
+                    .frames()
+                    .iter()
+                    .filter(|f| f.body == Some(model.nq() - 1))
+                    .map(|f| f.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
             Some(id) => id,
             None => bail!(
                 "--tip: robot '{}' has no frame '{name}' (frames: {})",

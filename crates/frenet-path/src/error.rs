@@ -106,3 +106,89 @@ impl PathError {
         }
     }
 }
+
+impl PathError {
+    /// The field the error is about (`path.b`, `path.waypoints[3]`); empty for an I/O error.
+    pub fn field(&self) -> &str {
+        match self {
+            PathError::Invalid { field, .. }
+            | PathError::Expr { field, .. }
+            | PathError::NonFinite { field, .. }
+            | PathError::LowCurvature { field, .. }
+            | PathError::Inflection { field, .. }
+            | PathError::Parse { field, .. } => field,
+            PathError::Io { .. } => "",
+        }
+    }
+
+    /// The message without its leading `field: ` (and without the file of a file error).
+    pub fn detail(&self) -> String {
+        match self {
+            PathError::Parse { message, .. } => message.clone(),
+            PathError::Io { error, .. } => format!("cannot read: {error}"),
+            _ => {
+                let full = self.to_string();
+                full.strip_prefix(&format!("{}: ", self.field()))
+                    .map_or(full.clone(), str::to_string)
+            }
+        }
+    }
+}
+
+/// A serde/TOML message with Rust type names said in words (`expected f64` → `expected a
+/// number`), for the scenario and path loaders.
+pub fn plain_serde_message(message: &str) -> String {
+    const WORDS: [(&str, &str); 8] = [
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        (
+            "expected u32",
+            "expected a whole number from 0 to 4294967295",
+        ),
+        ("expected u64", "expected a whole number ≥ 0"),
+        ("expected usize", "expected a whole number ≥ 0"),
+        ("expected u8", "expected a whole number from 0 to 255"),
+        ("expected i64", "expected a whole number"),
+        ("expected i32", "expected a whole number"),
+    ];
+    let mut m = message.trim().to_string();
+    for (rust, words) in WORDS {
+        // Whole words only: `expected u32` but not `expected u3200`.
+        let mut out = String::with_capacity(m.len());
+        let mut rest = m.as_str();
+        while let Some(i) = rest.find(rust) {
+            let after = &rest[i + rust.len()..];
+            out.push_str(&rest[..i]);
+            if after.starts_with(|c: char| c.is_alphanumeric() || c == '_') {
+                out.push_str(rust);
+            } else {
+                out.push_str(words);
+            }
+            rest = after;
+        }
+        out.push_str(rest);
+        m = out;
+    }
+    m
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn rust_type_names_become_words() {
+        use super::plain_serde_message as p;
+        assert_eq!(
+            p("invalid type: string \"long\", expected f64"),
+            "invalid type: string \"long\", expected a number"
+        );
+        assert_eq!(
+            p("invalid value: integer `-1`, expected u32"),
+            "invalid value: integer `-1`, expected a whole number from 0 to 4294967295"
+        );
+        assert_eq!(p("expected u3200 things"), "expected u3200 things");
+        assert_eq!(
+            p("unknown field `x`, expected one of `a`, `b`"),
+            "unknown field `x`, expected one of `a`, `b`"
+        );
+    }
+}

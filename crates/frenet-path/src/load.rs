@@ -34,7 +34,11 @@ pub fn parse_path_toml(text: &str, file: &std::path::Path) -> Result<PathSpec, P
             .map(|s| format!(" (line {})", line_of(text, s.start)));
         parse_err(
             "toml".into(),
-            format!("{}{}", e.message(), line.unwrap_or_default()),
+            format!(
+                "{}{}",
+                crate::error::plain_serde_message(e.message()),
+                line.unwrap_or_default()
+            ),
         )
     })?;
     let root: FileRoot = serde_path_to_error::deserialize(de).map_err(|e| {
@@ -49,7 +53,13 @@ pub fn parse_path_toml(text: &str, file: &std::path::Path) -> Result<PathSpec, P
         } else {
             field
         };
-        parse_err(field, format!("{}{line}", inner.message()))
+        parse_err(
+            field,
+            format!(
+                "{}{line}",
+                crate::error::plain_serde_message(inner.message())
+            ),
+        )
     })?;
     root.path.ok_or_else(|| {
         parse_err(
@@ -71,29 +81,8 @@ pub fn load_path_file(file: &std::path::Path) -> Result<Path, PathError> {
         PathError::Io { .. } | PathError::Parse { .. } => e,
         other => PathError::Parse {
             file: file.to_path_buf(),
-            field: field_of(&other),
-            message: message_of(&other),
+            field: other.field().to_string(),
+            message: other.detail(),
         },
     })
-}
-
-fn field_of(e: &PathError) -> String {
-    match e {
-        PathError::Invalid { field, .. }
-        | PathError::Expr { field, .. }
-        | PathError::NonFinite { field, .. }
-        | PathError::LowCurvature { field, .. }
-        | PathError::Inflection { field, .. }
-        | PathError::Parse { field, .. } => field.clone(),
-        PathError::Io { .. } => String::new(),
-    }
-}
-
-/// The message of `e` without its leading `field: `.
-fn message_of(e: &PathError) -> String {
-    let full = e.to_string();
-    let f = field_of(e);
-    full.strip_prefix(&format!("{f}: "))
-        .unwrap_or(&full)
-        .to_string()
 }

@@ -372,7 +372,10 @@ impl Scenario {
             .map_err(|e| err("(syntax)", e.to_string().trim().to_string()))?;
         let raw: ScenarioFile = serde_path_to_error::deserialize(de).map_err(|e| {
             let field = e.path().to_string();
-            err(&field, e.into_inner().message().trim().to_string())
+            err(
+                &field,
+                frenet_path::error::plain_serde_message(e.into_inner().message()),
+            )
         })?;
         resolve(raw, file, stem, base_dir)
     }
@@ -592,16 +595,14 @@ fn resolve_inner(
         None => vec![0.0; n],
     };
     // [path]
-    // A path error's message starts with its own field (`path.waypoints[3]: …`, see
-    // frenet_path::PathError): that becomes the field, so that it is not named twice.
+    // The path error's own field (`path.waypoints[3]`), so that it is named once.
     let path = raw.path.build().map_err(|e| {
-        let m = e.to_string();
-        match m.split_once(": ") {
-            Some((field, rest)) if field.starts_with("path") && !field.contains(' ') => {
-                (field.to_string(), rest.to_string())
-            }
-            _ => ("path".to_string(), m),
-        }
+        let field = if e.field().is_empty() {
+            "path"
+        } else {
+            e.field()
+        };
+        (field.to_string(), e.detail())
     })?;
     // [controller]
     let kin = &raw.controller.kinematic;

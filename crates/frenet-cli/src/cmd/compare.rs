@@ -342,6 +342,12 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     let mut b = load(&args.b)?;
     match args.labels.len() {
         0 => {}
+        2 if args.labels.iter().any(|l| l.trim().is_empty()) => {
+            bail!(
+                "--labels: expected two non-empty labels (A,B), found {:?}",
+                args.labels
+            )
+        }
         2 => {
             a.label = args.labels[0].clone();
             b.label = args.labels[1].clone();

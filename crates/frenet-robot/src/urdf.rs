@@ -294,7 +294,7 @@ fn from_robot(robot: &Robot, tip: Option<&str>, origin: &str) -> Result<Model, R
             return Err(ctx.err(
                 format!("joint '{}'", j.name),
                 format!(
-                    "is not on the chain from '{root_name}' to the tip '{tip_name}' (only serial chains are supported; choose another tip frame)"
+                    "is not on the chain from '{root_name}' to the tip '{tip_name}' (only serial chains are supported: every movable joint must lie on the chain to the tip; choose a tip beyond it, or make it fixed if it does not move)"
                 ),
             ));
         }

@@ -118,6 +118,21 @@ fn run_writes_every_output_and_refuses_to_overwrite() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// The error of a short `frenet run --out TARGET --force` that must be refused.
+fn refused_forced_run(target: &str) -> String {
+    let args = [
+        "run",
+        "--out",
+        target,
+        "--duration",
+        "0.05",
+        "--no-plots",
+        "--force",
+        "-q",
+    ];
+    format!("{:#}", frenet(&args).0.unwrap_err())
+}
+
 /// `--force` replaces an earlier result only: a directory holding anything else, a file, or a
 /// path without a name of its own is refused before the run and keeps everything it held.
 #[test]
@@ -130,17 +145,7 @@ fn force_never_deletes_what_is_not_a_result() {
     std::fs::write(&file, "notes").unwrap();
     for target in [&precious, &file] {
         let t = target.display().to_string();
-        let (r, _) = frenet(&[
-            "run",
-            "--out",
-            &t,
-            "--duration",
-            "0.05",
-            "--no-plots",
-            "--force",
-            "-q",
-        ]);
-        let msg = format!("{:#}", r.unwrap_err());
+        let msg = refused_forced_run(&t);
         assert!(msg.contains(&t), "{msg}");
         assert!(
             msg.contains("not a frenet result") || msg.contains("not a directory"),
@@ -156,17 +161,7 @@ fn force_never_deletes_what_is_not_a_result() {
     let (up1, up2) = (precious.join("sub/.."), precious.join("sub/x/../.."));
     for target in [up1.display().to_string(), up2.display().to_string()] {
         let target = target.as_str();
-        let (r, _) = frenet(&[
-            "run",
-            "--out",
-            target,
-            "--duration",
-            "0.05",
-            "--no-plots",
-            "--force",
-            "-q",
-        ]);
-        let msg = format!("{:#}", r.unwrap_err());
+        let msg = refused_forced_run(target);
         assert!(
             msg.contains("names a directory of its own"),
             "{target}: {msg}"

@@ -163,6 +163,21 @@ fn sample_to_file_is_atomic_and_matches_stdout() {
         .map(|e| e.unwrap().file_name())
         .collect();
     assert_eq!(leftovers.len(), 1, "{leftovers:?}");
+    // An existing file is kept unless --force, a directory always.
+    let e = run(&with_out).unwrap_err().to_string();
+    assert!(e.contains("already exists") && e.contains("--force"), "{e}");
+    std::fs::write(&target, "mine").unwrap();
+    assert!(run(&with_out).is_err());
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "mine");
+    let mut forced = with_out.clone();
+    forced.push("--force");
+    run(&forced).unwrap();
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), stdout);
+    let d = dir.display().to_string();
+    let mut into_dir = args.to_vec();
+    into_dir.extend(["--out", &d, "--force"]);
+    let e = run(&into_dir).unwrap_err().to_string();
+    assert!(e.contains("is a directory"), "{e}");
     // Endless curves default to 10 m.
     let (_, csv) = run(&["path", "sample", f.to_str().unwrap(), "--ds", "0.5"]).unwrap();
     assert_eq!(rows(&csv).last().unwrap()[0], 10.0);

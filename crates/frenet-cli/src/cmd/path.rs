@@ -36,6 +36,9 @@ pub enum PathCmd {
         /// curves).
         #[arg(long = "s-end")]
         s_end: Option<f64>,
+        /// Replace an existing `--out` file.
+        #[arg(long)]
+        force: bool,
     },
 }
 
@@ -54,12 +57,27 @@ pub fn run(cmd: PathCmd, out: &mut dyn Write) -> anyhow::Result<u8> {
             ds,
             out: target,
             s_end,
+            force,
         } => {
             let path = load_path_file(&file)?;
             let (s0, s1) = sample_range(&path, ds, s_end)?;
             match target {
                 None => write_csv(&path, s0, s1, ds, out)?,
-                Some(target) => write_atomically(&target, |w| write_csv(&path, s0, s1, ds, w))?,
+                Some(target) => {
+                    if target.is_dir() {
+                        bail!(
+                            "--out {}: is a directory, expected a file name",
+                            target.display()
+                        );
+                    }
+                    if target.exists() && !force {
+                        bail!(
+                            "--out {}: already exists: pass --force to replace it",
+                            target.display()
+                        );
+                    }
+                    write_atomically(&target, |w| write_csv(&path, s0, s1, ds, w))?
+                }
             }
         }
     }

@@ -39,6 +39,21 @@ impl SplitMix64 {
     }
 }
 
+/// `count` random joint states (q ∈ [−2, 2) rad, q̇ ∈ [−1, 1) rad/s, τ or q̈ ∈ [−5, 5)) for an
+/// `n`-joint arm, from `seed`: the inputs the benchmarks cycle through.
+pub fn random_states(n: usize, count: usize, seed: u64) -> Vec<[Vec<f64>; 3]> {
+    let mut rng = SplitMix64::new(seed);
+    (0..count)
+        .map(|_| {
+            [
+                rng.vector(n, -2.0, 2.0),
+                rng.vector(n, -1.0, 1.0),
+                rng.vector(n, -5.0, 5.0),
+            ]
+        })
+        .collect()
+}
+
 /// The URDF text of a random serial chain with `n` movable joints (see [`random_chain`]).
 pub fn random_chain_urdf(n: usize, seed: u64) -> String {
     let mut rng = SplitMix64::new(seed);

@@ -13,7 +13,7 @@
 
 use std::hint::black_box;
 
-use frenet_robot::testing::{SplitMix64, random_chain};
+use frenet_robot::testing::{random_chain, random_states};
 use frenet_robot::{
     aba, aba_articulated, coriolis_matrix, crba, mass_matrix_and_bias, nonlinear_effects,
     position_and_jacobian, rnea,
@@ -77,16 +77,7 @@ fn main() {
             let model = random_chain(n, 42);
             let mut data = model.new_data();
             let tip = model.tip();
-            let mut rng = SplitMix64::new(7);
-            let inputs: Vec<[Vec<f64>; 3]> = (0..64)
-                .map(|_| {
-                    [
-                        rng.vector(n, -2.0, 2.0),
-                        rng.vector(n, -1.0, 1.0),
-                        rng.vector(n, -5.0, 5.0),
-                    ]
-                })
-                .collect();
+            let inputs = random_states(n, 64, 7);
             let inp = |k: usize| &inputs[k % inputs.len()];
             for (r, (_, name)) in kernels.iter().enumerate() {
                 let d = &mut data;

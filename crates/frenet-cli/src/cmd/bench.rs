@@ -279,16 +279,7 @@ fn kernels(model: &frenet_robot::Model, calls: usize) -> Kernels {
     let n = model.nq();
     let tip = model.tip();
     let mut data = model.new_data();
-    let mut rng = frenet_robot::testing::SplitMix64::new(7);
-    let inputs: Vec<[Vec<f64>; 3]> = (0..64)
-        .map(|_| {
-            [
-                rng.vector(n, -2.0, 2.0),
-                rng.vector(n, -1.0, 1.0),
-                rng.vector(n, -5.0, 5.0),
-            ]
-        })
-        .collect();
+    let inputs = frenet_robot::testing::random_states(n, 64, 7);
     let inp = |k: usize| &inputs[k % inputs.len()];
     let d = &mut data;
     let fk_jacobian_ns = batched_median(calls, |k| {

@@ -148,13 +148,13 @@ impl Scenario {
 
     #[getter]
     fn name(&self) -> String {
-        self.inner.name.clone()
+        self.inner.name().to_string()
     }
 
     /// Simulated duration [s].
     #[getter]
     fn duration(&self) -> f64 {
-        self.inner.duration
+        self.inner.duration()
     }
 
     /// Number of joints.
@@ -184,7 +184,7 @@ impl Scenario {
     /// What the checks before simulating warn of (printed by `frenet run`).
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.inner.warnings.clone()
+        self.inner.warnings().to_vec()
     }
 
     /// The controller's nominal model.
@@ -207,7 +207,7 @@ impl Scenario {
         };
         format!(
             "frenet.Scenario.{from} name='{}' overrides={:?}",
-            self.inner.name,
+            self.inner.name(),
             self.overrides()
         )
     }

@@ -340,57 +340,57 @@ pub struct Limits {
 /// A validated scenario with every default resolved. Serialized into summary.json.
 #[derive(Clone, Debug, Serialize)]
 pub struct Scenario {
-    pub name: String,
-    pub description: String,
+    pub(crate) name: String,
+    pub(crate) description: String,
     /// What it reproduces (`"paper-section-5"`), if it says so.
-    pub reproduces: Option<String>,
+    pub(crate) reproduces: Option<String>,
     /// The file it came from, if any.
-    pub source: Option<PathBuf>,
+    pub(crate) source: Option<PathBuf>,
     /// The robot: a built-in name or a URDF path (resolved).
-    pub robot: String,
-    pub tip: Option<String>,
-    pub armature: Vec<f64>,
+    pub(crate) robot: String,
+    pub(crate) tip: Option<String>,
+    pub(crate) armature: Vec<f64>,
     /// q0 [rad].
-    pub q0: Vec<f64>,
+    pub(crate) q0: Vec<f64>,
     /// q̇(0) [rad/s].
-    pub q_dot0: Vec<f64>,
-    pub path: frenet_path::PathSpec,
-    pub k_k: [f64; 3],
-    pub d_d: [f64; 3],
-    pub d_dot_d: [f64; 3],
-    pub damping: Option<DampingSection>,
+    pub(crate) q_dot0: Vec<f64>,
+    pub(crate) path: frenet_path::PathSpec,
+    pub(crate) k_k: [f64; 3],
+    pub(crate) d_d: [f64; 3],
+    pub(crate) d_dot_d: [f64; 3],
+    pub(crate) damping: Option<DampingSection>,
     /// How s advances (`profile` unless set).
-    pub path_speed: PathSpeedSection,
+    pub(crate) path_speed: PathSpeedSection,
     /// Where P is projected onto the path.
-    pub projection: ProjectionKind,
+    pub(crate) projection: ProjectionKind,
     /// k_0 and q_posture [rad].
-    pub null_space: Option<(f64, Vec<f64>)>,
+    pub(crate) null_space: Option<(f64, Vec<f64>)>,
     /// The joint-space law of `[controller.dynamic]`.
-    pub dynamic: DynamicLaw,
-    pub duration: f64,
-    pub control: ControlMode,
-    pub integrator: IntegratorKind,
-    pub limits: Limits,
-    pub every: f64,
-    pub plots: bool,
+    pub(crate) dynamic: DynamicLaw,
+    pub(crate) duration: f64,
+    pub(crate) control: ControlMode,
+    pub(crate) integrator: IntegratorKind,
+    pub(crate) limits: Limits,
+    pub(crate) every: f64,
+    pub(crate) plots: bool,
     /// The plant, as resolved.
-    pub plant: PlantResolved,
+    pub(crate) plant: PlantResolved,
     /// Sensor models (sampled control only).
-    pub sensors: Option<SensorsResolved>,
+    pub(crate) sensors: Option<SensorsResolved>,
     /// Command delay [control periods].
-    pub delay_periods: usize,
+    pub(crate) delay_periods: usize,
     /// The controller's nominal model (kinematics), built at validation (not serialized).
     #[serde(skip)]
-    model: frenet_robot::Model,
+    pub(crate) model: frenet_robot::Model,
     /// The plant's model (dynamics): the nominal one unless `[plant]` says otherwise.
     #[serde(skip)]
-    plant_model: frenet_robot::Model,
+    pub(crate) plant_model: frenet_robot::Model,
     #[serde(skip)]
-    path_built: std::sync::Arc<frenet_path::Path>,
+    pub(crate) path_built: std::sync::Arc<frenet_path::Path>,
     /// What the checks before simulating warn of, each naming the file and the field
     /// (preflight.rs); printed by `frenet run`.
     #[serde(skip)]
-    pub warnings: Vec<String>,
+    pub(crate) warnings: Vec<String>,
 }
 
 /// The plant as resolved.
@@ -524,6 +524,117 @@ impl Scenario {
             e.message = blame(&e.field, std::mem::take(&mut e.message));
             e
         })
+    }
+
+    // Read access to the validated values. There are no setters: a changed value goes through
+    // the override grammar and validation again (`from_file_with`, `--set`, `Scenario::set`).
+
+    /// The scenario's name (its file stem unless `name` says otherwise).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    pub fn description(&self) -> &str {
+        &self.description
+    }
+    /// What it reproduces (`"paper-section-5"`), if it says so.
+    pub fn reproduces(&self) -> Option<&str> {
+        self.reproduces.as_deref()
+    }
+    /// The file it came from, if any.
+    pub fn source(&self) -> Option<&FsPath> {
+        self.source.as_deref()
+    }
+    /// The robot: a built-in name or a URDF path (resolved).
+    pub fn robot(&self) -> &str {
+        &self.robot
+    }
+    pub fn tip(&self) -> Option<&str> {
+        self.tip.as_deref()
+    }
+    /// Rotor inertia added to each joint [kg·m²].
+    pub fn armature(&self) -> &[f64] {
+        &self.armature
+    }
+    /// q(0) [rad].
+    pub fn q0(&self) -> &[f64] {
+        &self.q0
+    }
+    /// q̇(0) [rad/s].
+    pub fn q_dot0(&self) -> &[f64] {
+        &self.q_dot0
+    }
+    /// The `[path]` section as validated.
+    pub fn path(&self) -> &frenet_path::PathSpec {
+        &self.path
+    }
+    /// K_k of eq. (14), per Serret–Frenet axis.
+    pub fn k_k(&self) -> [f64; 3] {
+        self.k_k
+    }
+    /// d_d [m].
+    pub fn d_d(&self) -> [f64; 3] {
+        self.d_d
+    }
+    /// ḋ_d [m/s].
+    pub fn d_dot_d(&self) -> [f64; 3] {
+        self.d_dot_d
+    }
+    pub fn damping(&self) -> Option<&DampingSection> {
+        self.damping.as_ref()
+    }
+    /// How s advances (`profile` unless set).
+    pub fn path_speed(&self) -> &PathSpeedSection {
+        &self.path_speed
+    }
+    /// Where P is projected onto the path.
+    pub fn projection(&self) -> ProjectionKind {
+        self.projection
+    }
+    /// k_0 and q_posture [rad] of the null-space term, if on.
+    pub fn null_space(&self) -> Option<(f64, &[f64])> {
+        self.null_space.as_ref().map(|(k0, q)| (*k0, q.as_slice()))
+    }
+    /// The joint-space law of `[controller.dynamic]`.
+    pub fn dynamic(&self) -> &DynamicLaw {
+        &self.dynamic
+    }
+    /// Simulated time [s].
+    pub fn duration(&self) -> f64 {
+        self.duration
+    }
+    pub fn control(&self) -> ControlMode {
+        self.control
+    }
+    pub fn integrator(&self) -> IntegratorKind {
+        self.integrator
+    }
+    /// Termination thresholds.
+    pub fn limits(&self) -> Limits {
+        self.limits
+    }
+    /// Output sample interval [s].
+    pub fn every(&self) -> f64 {
+        self.every
+    }
+    /// Whether `frenet run` draws figures.
+    pub fn plots(&self) -> bool {
+        self.plots
+    }
+    /// The plant, as resolved.
+    pub fn plant(&self) -> &PlantResolved {
+        &self.plant
+    }
+    /// Sensor models (sampled control only).
+    pub fn sensors(&self) -> Option<&SensorsResolved> {
+        self.sensors.as_ref()
+    }
+    /// Command delay [control periods].
+    pub fn delay_periods(&self) -> usize {
+        self.delay_periods
+    }
+    /// What the checks before simulating warn of (preflight.rs), each naming the file and the field.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// Number of joints.

@@ -31,7 +31,7 @@ fn kinematic_only_loop_decays_as_eq_15_on_the_gen3() {
     }
     let s = Scenario::paper();
     let mut sys = Kinematic(s.simulation());
-    let mut x: Vec<f64> = s.q0.clone();
+    let mut x: Vec<f64> = s.q0().to_vec();
     x.push(0.0);
     let mut dx = vec![0.0; 8];
     sys.rhs(0.0, &x, &mut dx);

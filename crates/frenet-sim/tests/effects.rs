@@ -24,7 +24,7 @@ fn swing_energy(friction: &str) -> Vec<f64> {
     cl.u_applied.fill(0.0);
     let n = 7;
     let mut x = vec![0.0; 2 * n];
-    x[..n].copy_from_slice(&s.q0);
+    x[..n].copy_from_slice(&s.q0());
     for (i, v) in x[n..].iter_mut().enumerate() {
         *v = 0.5 - 0.1 * i as f64;
     }
@@ -74,7 +74,7 @@ fn saturation_is_never_exceeded_and_is_reported() {
     let limited = Scenario::from_toml(&text, "sat.toml", "sat", file.parent()).unwrap();
     let r = simulate(&limited, true, &mut |_| {});
     let limits = [39.0, 39.0, 39.0, 39.0, 9.0, 9.0, 9.0];
-    let every = limited.every;
+    let every = limited.every();
     let mut saturated_joints = 0;
     for (i, &l) in limits.iter().enumerate() {
         let applied = column(&r, &format!("u_applied{}", i + 1));
@@ -225,7 +225,7 @@ fn the_experiment_like_scenario_runs_30_s_without_divergence() {
     let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios/paper-experiment-like.toml");
     let s = Scenario::from_file(&file).unwrap();
-    assert_eq!(s.duration, 30.0);
+    assert_eq!(s.duration(), 30.0);
     let r = simulate(&s, false, &mut |_| {});
     assert!(r.termination.is_completed(), "{}", r.termination);
     assert!(

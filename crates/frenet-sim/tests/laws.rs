@@ -258,17 +258,18 @@ fn the_shootout_scenarios_load_and_differ_from_the_paper_case_only_in_the_law() 
     let mut laws = Vec::new();
     for law in ["lambda-tracking", "pd-gravity", "pid", "computed-torque"] {
         let s = Scenario::from_file(&dir.join(format!("shootout/{law}.toml"))).unwrap();
-        assert_eq!(s.dynamic.name(), law);
+        assert_eq!(s.dynamic().name(), law);
         assert_eq!(
-            (s.q0.clone(), s.k_k, s.duration),
-            (paper.q0.clone(), paper.k_k, 30.0)
+            (s.q0().to_vec(), s.k_k(), s.duration()),
+            (paper.q0().to_vec(), paper.k_k(), 30.0)
         );
-        assert_eq!(s.path, paper.path, "{law}");
-        assert_eq!(s.integrator, paper.integrator, "{law}");
-        laws.push(s.dynamic.clone());
+        assert_eq!(s.path(), paper.path(), "{law}");
+        assert_eq!(s.integrator(), paper.integrator(), "{law}");
+        laws.push(s.dynamic().clone());
     }
     assert_eq!(
-        laws[0], paper.dynamic,
+        &laws[0],
+        paper.dynamic(),
         "the λ-tracking entry is the paper's law"
     );
 }

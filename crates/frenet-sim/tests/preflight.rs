@@ -108,10 +108,10 @@ fn a_path_out_of_reach_is_refused_and_a_far_start_warned_of() {
     // reach during the run: accepted (the run is real up to there) with a warning that says when.
     let up = load(&[("\nb = 0.05", "\nb = 0.05\norigin = [0.0, 0.0, 0.75]")]).unwrap();
     let w = up
-        .warnings
+        .warnings()
         .iter()
         .find(|w| w.contains("leaves the arm's reach"));
-    let w = w.unwrap_or_else(|| panic!("{:?}", up.warnings));
+    let w = w.unwrap_or_else(|| panic!("{:?}", up.warnings()));
     assert!(
         w.starts_with("s.toml: path: leaves the arm's reach at s = "),
         "{w}"
@@ -129,22 +129,22 @@ fn a_path_out_of_reach_is_refused_and_a_far_start_warned_of() {
     // Long runs of the paper's case are accepted the same way.
     let long = load(&[("duration = 30.0", "duration = 100.0")]).unwrap();
     assert!(
-        long.warnings
+        long.warnings()
             .iter()
             .any(|w| w.contains("leaves the arm's reach")),
         "{:?}",
-        long.warnings
+        long.warnings()
     );
     // Within reach but 10 cm above the start: accepted with a warning naming the field.
     let s = load(&[("\nb = 0.05", "\nb = 0.05\norigin = [0.0, 0.0, 0.1]")]).unwrap();
-    assert_eq!(s.warnings.len(), 1, "{:?}", s.warnings);
+    assert_eq!(s.warnings().len(), 1, "{:?}", s.warnings());
     assert!(
-        s.warnings[0].starts_with("s.toml: robot.q0_deg: the guidance point starts 0.1"),
+        s.warnings()[0].starts_with("s.toml: robot.q0_deg: the guidance point starts 0.1"),
         "{}",
-        s.warnings[0]
+        s.warnings()[0]
     );
     // The paper's case: no warning.
-    assert!(load(&[]).unwrap().warnings.is_empty());
+    assert!(load(&[]).unwrap().warnings().is_empty());
 }
 
 fn tip_position(model: &Model, q: &[f64]) -> nalgebra::Vector3<f64> {

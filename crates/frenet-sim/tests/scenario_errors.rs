@@ -35,13 +35,13 @@ fn assert_names(msg: &str, parts: &[&str]) {
 fn the_paper_scenario_is_accepted() {
     let s = Scenario::from_toml(PAPER_HELIX_TOML, "paper.toml", "paper", None).unwrap();
     assert_eq!(s.n(), 7);
-    match &s.dynamic {
+    match &s.dynamic() {
         frenet_sim::scenario::DynamicLaw::LambdaTracking { k_p, .. } => {
             assert_eq!(k_p, &vec![5.0; 7])
         }
         other => panic!("{other:?}"),
     }
-    assert!((s.q0[1] - 87.65_f64.to_radians()).abs() < 1e-15);
+    assert!((s.q0()[1] - 87.65_f64.to_radians()).abs() < 1e-15);
 }
 
 #[test]
@@ -227,7 +227,7 @@ fn ignored_steps_and_absurd_sizes_are_refused() {
     );
     let s = Scenario::from_toml(&sampled, "s.toml", "s", None).expect("sampled");
     assert_eq!(
-        s.integrator,
+        s.integrator(),
         frenet_sim::scenario::IntegratorKind::Rk4 { step: 2.5e-4 }
     );
 }
@@ -277,14 +277,14 @@ fn a_name_that_cannot_name_a_result_directory_is_refused() {
     // A name that only needs cleaning is kept as written (the directory is made from it).
     let text = PAPER_HELIX_TOML.replacen("\"paper-helix\"", "\"../a b\"", 1);
     let s = Scenario::from_toml(&text, "ok.toml", "ok", None).unwrap();
-    assert_eq!(s.name, "../a b");
+    assert_eq!(s.name(), "../a b");
 }
 
 #[test]
 fn reproduces_names_the_paper_case_or_nothing() {
     let line = "reproduces = \"paper-section-5\"";
     let s = Scenario::from_toml(PAPER_HELIX_TOML, "paper.toml", "paper", None).unwrap();
-    assert_eq!(s.reproduces.as_deref(), Some("paper-section-5"));
+    assert_eq!(s.reproduces().as_deref(), Some("paper-section-5"));
     let msg = refuse(&[(line, "reproduces = \"the paper\"")]);
     assert_names(
         &msg,
@@ -296,7 +296,7 @@ fn reproduces_names_the_paper_case_or_nothing() {
     );
     let text = PAPER_HELIX_TOML.replacen(line, "", 1);
     let s = Scenario::from_toml(&text, "own.toml", "own", None).unwrap();
-    assert_eq!(s.reproduces, None);
+    assert_eq!(s.reproduces(), None);
 }
 
 #[test]

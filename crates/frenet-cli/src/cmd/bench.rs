@@ -263,9 +263,9 @@ pub fn measure(scenario: &Scenario, runs: usize, calls: usize) -> BenchReport {
         },
         machine,
         scenario: ScenarioInfo {
-            name: scenario.name.clone(),
+            name: scenario.name().to_string(),
             joints: scenario.n(),
-            duration_s: scenario.duration,
+            duration_s: scenario.duration(),
             control,
             integrator,
             step_s,
@@ -348,7 +348,7 @@ fn batched_median(calls: usize, f: impl FnMut(usize)) -> f64 {
 }
 
 fn describe(s: &Scenario) -> (&'static str, &'static str, Option<f64>) {
-    match (s.control, s.integrator) {
+    match (s.control(), s.integrator()) {
         (ControlMode::Sampled { rate, .. }, _) => ("sampled", "rk4-substeps", Some(1.0 / rate)),
         (ControlMode::Continuous, IntegratorKind::SemiImplicit { step }) => {
             ("continuous", "semi-implicit", Some(step))

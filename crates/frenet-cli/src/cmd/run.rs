@@ -64,7 +64,7 @@ pub fn load_scenario(
         None => Scenario::paper_with(&overrides)?,
     };
     scenario
-        .warnings
+        .warnings()
         .iter()
         .for_each(|w| eprintln!("warning: {w}"));
     Ok(scenario)
@@ -79,14 +79,14 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     }?;
     let dir = match &args.out {
         Some(d) => d.clone(),
-        None => crate::outdir::default_result_dir(&scenario.name)?,
+        None => crate::outdir::default_result_dir(&scenario.name())?,
     };
     // Refuse before running anything.
     let staged = StagedDir::create(&dir, args.force, "summary.json")?;
 
     let show_progress = !args.quiet && std::io::stderr().is_terminal();
     let bar = show_progress.then(|| {
-        let bar = indicatif::ProgressBar::new((scenario.duration * 1000.0).round() as u64);
+        let bar = indicatif::ProgressBar::new((scenario.duration() * 1000.0).round() as u64);
         bar.set_style(
             indicatif::ProgressStyle::with_template(
                 "{spinner} simulating [{bar:40}] {msg} ({elapsed})",
@@ -99,7 +99,7 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     let result = simulate(&scenario, true, &mut |t| {
         if let Some(b) = &bar {
             b.set_position((t * 1000.0).round() as u64);
-            b.set_message(format!("t = {t:.2} s / {} s", scenario.duration));
+            b.set_message(format!("t = {t:.2} s / {} s", scenario.duration()));
         }
     });
     if let Some(b) = bar {
@@ -110,7 +110,7 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         staged.path(),
         &scenario,
         &result,
-        !args.no_plots && scenario.plots,
+        !args.no_plots && scenario.plots(),
     )?;
     let final_dir = staged.commit()?;
     if !args.quiet {
@@ -155,7 +155,7 @@ pub fn write_results(
         let lambda = band_of("E_norm").unwrap_or(f64::NAN);
         let table = crate::table::Table::from_recorder(&result.recorder);
         let runs = [RunSeries {
-            label: &scenario.name,
+            label: &scenario.name(),
             rec: &table,
             style: LineStyle::Solid,
             color: 0,
@@ -170,17 +170,18 @@ fn print_table(out: &mut dyn Write, s: &Scenario, r: &RunResult, dir: &Path) -> 
     let after1 = m.e_d_norm.after.iter().find(|w| w.from == 1.0);
     // The paper's figures only beside a run that reproduces its case (`reproduces` in the file)
     // with its law (not after `--set controller.dynamic.type=pid`).
-    let reproduces_paper = s.reproduces.as_deref() == Some(frenet_sim::reproduces::PAPER_SECTION_5)
+    let reproduces_paper = s.reproduces().as_deref()
+        == Some(frenet_sim::reproduces::PAPER_SECTION_5)
         && matches!(
-            s.dynamic,
+            s.dynamic(),
             frenet_sim::scenario::DynamicLaw::LambdaTracking { .. }
         );
     let paper = |text: &'static str| if reproduces_paper { text } else { "" };
     writeln!(
         out,
         "scenario     {} ({} s, {} joints)",
-        s.name,
-        s.duration,
+        s.name(),
+        s.duration(),
         s.n()
     )?;
     writeln!(out, "termination  {}", r.termination)?;
@@ -243,7 +244,7 @@ fn print_table(out: &mut dyn Write, s: &Scenario, r: &RunResult, dir: &Path) -> 
         writeln!(out, "  {}", within.join("  "))?;
     }
     if let (Some(k), frenet_sim::scenario::DynamicLaw::LambdaTracking { k0, .. }) =
-        (m.signal("K"), &s.dynamic)
+        (m.signal("K"), &s.dynamic())
     {
         writeln!(
             out,

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Python package's tests: a venv (target/py-venv, reused when present), maturin, NumPy,
 # pytest, Pinocchio (`pin`, pinned as for tools/pinocchio/), pandas, pyarrow and polars (the
-# sweep table's readers) from PyPI; builds and
+# sweep table's readers) and MuJoCo (the independent plant of tests/test_mujoco.py) from PyPI; builds and
 # installs crates/frenet-py (`pip install`, as a user would), builds the CLI the tests compare
 # against, runs pytest. Needs Rust, CPython >= 3.9 with venv and pip, and PyPI.
 set -euo pipefail
@@ -12,7 +12,7 @@ if [ ! -x "$VENV/bin/python" ]; then
   "$PYTHON" -m venv "$VENV"
 fi
 "$VENV/bin/pip" install -q --disable-pip-version-check \
-  maturin==1.16.0 pytest pandas pyarrow polars -r tools/pinocchio/requirements.txt
+  maturin==1.16.0 pytest pandas pyarrow polars mujoco==4.2.0 -r tools/pinocchio/requirements.txt
 export PATH="$PWD/$VENV/bin:$PATH"  # the maturin build backend runs `maturin` from PATH
 # --locked: the package's own Cargo.lock (crates/frenet-py is not in the cargo workspace).
 MATURIN_PEP517_ARGS="--locked" "$VENV/bin/pip" install -q --disable-pip-version-check \

@@ -7,7 +7,8 @@ Prints (best of several repeats; nothing here is asserted):
 - frenet.run on the paper case (NumPy conversion and summary included) against the integration
   time `stats.wall_time` of `frenet run --no-plots` (the CLI at --cli) and of the run itself;
 - Controller.tick and Model.rnea per call from Python with out=, pin.rnea beside them;
-- batched Model.rnea on 10^4 states (per state) against a Python loop over pin.rnea.
+- batched Model.rnea on 10^4 states (per state) against a Python loop over pin.rnea;
+- a law written in Python (frenet.run(..., law=)) against the same built-in law, per step.
 The Rust kernel's own cost per RNEA is `cargo bench -p frenet-robot --bench dynamics -- rnea`.
 """
 
@@ -73,6 +74,27 @@ def main() -> int:
         print(f"  ratio frenet.run / CLI integration         {min(walls) / min(cli_times):8.3f}")
     else:
         print(f"  (no CLI at {args.cli}: build it with cargo build --release -p frenet-cli)")
+
+    # A law written in Python in the simulator: the pd-gravity shoot-out law as a callback
+    # (u = -K_d e_q_dot - K_p e_q + g, e_q integrated in Python) against the built-in law.
+    law_sc = frenet.Scenario.load(ROOT / "scenarios" / "shootout" / "pd-gravity.toml")
+    k_p, k_d = 100.0, 20.0
+
+    class PdGravity:
+        def __init__(self):
+            self.e_q = np.zeros(7)
+
+        def tick(self, tick):
+            self.e_q += tick.dt * tick.e_q_dot
+            return -k_d * tick.e_q_dot - k_p * self.e_q + tick.gravity, np.full(7, k_d)
+
+    t_builtin = best(lambda: frenet.run(law_sc), 3)
+    t_python = best(lambda: frenet.run(law_sc, law=PdGravity(), needs=["gravity"]), 3)
+    steps = int(round(law_sc.duration / 0.001))
+    print(f"pd-gravity shoot-out run, 30 s at 1 ms steps (best of 3):")
+    print(f"  built-in law                               {t_builtin * 1e3:8.2f} ms")
+    print(f"  the same law in Python (law=, needs=)      {t_python * 1e3:8.2f} ms  "
+          f"= +{(t_python - t_builtin) / steps * 1e6:.2f} us per step")
 
     # Per-call costs from Python.
     import pinocchio as pin

@@ -77,7 +77,7 @@ impl Controller {
             let mut cl = ClosedLoop::new(model, plant, sc.built_path().clone(), sc.controller());
             // s(0) as the simulator finds it (under the orthogonal projection: the closest point
             // to p(q0), searched over what the profile covers in the scenario's duration).
-            let x0 = cl.initial_state(&sc.q0(), &sc.q_dot0(), sc.duration());
+            let x0 = cl.initial_state(sc.q0(), sc.q_dot0(), sc.duration());
             Ok(Controller {
                 inner: std::sync::Mutex::new(Inner {
                     cl,

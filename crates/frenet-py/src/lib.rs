@@ -11,7 +11,9 @@
 mod arrays;
 mod controller;
 mod guard;
+mod law;
 mod model;
+mod path;
 mod scenario;
 
 use pyo3::prelude::*;
@@ -20,6 +22,8 @@ use pyo3::prelude::*;
 fn _frenet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::Model>()?;
     m.add_class::<scenario::Scenario>()?;
+    m.add_class::<path::Path>()?;
+    m.add_class::<law::Tick>()?;
     m.add_class::<controller::Controller>()?;
     m.add_function(wrap_pyfunction!(scenario::run_raw, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -45,7 +45,7 @@ fn toml_text(v: &Bound<'_, PyAny>) -> PyResult<String> {
     toml_value(v)
 }
 
-fn toml_value(v: &Bound<'_, PyAny>) -> PyResult<String> {
+pub(crate) fn toml_value(v: &Bound<'_, PyAny>) -> PyResult<String> {
     if let Ok(b) = v.cast::<PyBool>() {
         return Ok(if b.is_true() { "true" } else { "false" }.into());
     }
@@ -192,6 +192,15 @@ impl Scenario {
         crate::model::Model::wrap(self.inner.model().clone())
     }
 
+    /// The scenario's path as built (its `[path]` table and speed profile).
+    fn built_path(&self) -> crate::path::Path {
+        let source = match &self.source {
+            Source::Paper => "<built-in paper case>".to_string(),
+            Source::File(f) => f.display().to_string(),
+        };
+        crate::path::Path::from_built(self.inner.built_path().clone(), source)
+    }
+
     /// The resolved scenario as JSON (the `scenario` object of summary.json).
     fn to_json(&self) -> PyResult<String> {
         guard(|| {
@@ -227,19 +236,62 @@ type RawRun<'py> = (
 /// Runs a scenario as `frenet run` does (without writing files): (column names, the time series
 /// as a (rows, columns) array, summary.json's text, the termination). The GIL is released while
 /// it runs.
+///
+/// With `law` (a Python callable, see [`crate::law`]), the scenario's kinematic stage feeds it
+/// in place of `[controller.dynamic]`; its first exception is raised after the run.
 #[pyfunction]
-pub fn run_raw<'py>(py: Python<'py>, scenario: &Scenario) -> PyResult<RawRun<'py>> {
+#[pyo3(signature = (scenario, law=None, needs=Vec::new()))]
+pub fn run_raw<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    law: Option<Py<PyAny>>,
+    needs: Vec<String>,
+) -> PyResult<RawRun<'py>> {
     guard(|| {
         let sc = &scenario.inner;
+        let law_error = crate::law::LawError::default();
+        let mut sim = match law {
+            None => sc.simulation(),
+            Some(callback) => {
+                use frenet_sim::scenario::{ControlMode, IntegratorKind};
+                if let (ControlMode::Continuous, IntegratorKind::Radau5 { .. } | IntegratorKind::Rk4 { .. }) =
+                    (sc.control(), sc.integrator())
+                {
+                    return Err(PyValueError::new_err(format!(
+                        "law: a Python law is called once per step or control period and keeps \
+                         its own states, so it runs with simulation.integrator = \"semi-implicit\" \
+                         or control = \"sampled\", not {} (an integrator that evaluates the law \
+                         at trial states)",
+                        match sc.integrator() {
+                            IntegratorKind::Rk4 { .. } => "rk4",
+                            _ => "radau5",
+                        }
+                    )));
+                }
+                let needs = crate::law::parse_needs(&needs)?;
+                let python_law = crate::law::PythonLaw::new(
+                    py,
+                    sc.kinematic_stage(),
+                    callback,
+                    needs,
+                    law_error.clone(),
+                )?;
+                sc.simulation_with(Box::new(python_law))
+                    .map_err(|e| PyValueError::new_err(e.to_string()))?
+            }
+        };
         let result = py.detach(|| {
             std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                frenet_sim::simulate(sc, true, &mut |_| {})
+                sim.run(true, &mut |_| {})
             }))
         });
         let mut result = match result {
             Ok(r) => r,
             Err(p) => std::panic::resume_unwind(p),
         };
+        if let Some(e) = law_error.lock().ok().and_then(|mut e| e.take()) {
+            return Err(e);
+        }
         let (rows, width) = (result.recorder.rows(), result.recorder.width);
         let summary = serde_json::to_string(&frenet_sim::output::Summary::new(sc, &result))
             .map_err(|e| PyValueError::new_err(format!("summary to JSON: {e}")))?;

@@ -657,10 +657,11 @@ impl Scenario {
         &self.path_built
     }
 
-    /// The controller the scenario describes.
-    pub fn controller(&self) -> Box<dyn frenet_control::Controller> {
+    /// The kinematic stage of `[controller.kinematic]` (eq. 14 with its options), which every
+    /// cascade law holds; also for a law written elsewhere (a Python callback, an example).
+    pub fn kinematic_stage(&self) -> frenet_control::KinematicStage {
         let n = self.n();
-        let kinematic = frenet_control::KinematicStage::new(
+        frenet_control::KinematicStage::new(
             frenet_control::KinematicController {
                 k_k: self.k_k.into(),
                 damping: self.damping.as_ref().map(|d| frenet_control::Damping {
@@ -687,7 +688,12 @@ impl Scenario {
         .with_projection(match self.projection {
             ProjectionKind::NonOrthogonal => frenet_control::Projection::NonOrthogonal,
             ProjectionKind::Orthogonal => frenet_control::Projection::Orthogonal,
-        });
+        })
+    }
+
+    /// The controller the scenario describes.
+    pub fn controller(&self) -> Box<dyn frenet_control::Controller> {
+        let kinematic = self.kinematic_stage();
         let v = |x: &[f64]| nalgebra::DVector::from_column_slice(x);
         match &self.dynamic {
             DynamicLaw::LambdaTracking {
@@ -731,19 +737,27 @@ impl Scenario {
 
     /// The simulation the scenario describes, ready to [`crate::Simulation::run`].
     pub fn simulation(&self) -> crate::Simulation {
+        self.simulation_with(self.controller())
+            .expect("a validated scenario builds (its parts were checked at load)")
+    }
+
+    /// The scenario's simulation with another controller in place of its own law (the same
+    /// model, path, plant, effects and integrator). Refused when `controller` does not fit the
+    /// model (its joint count).
+    pub fn simulation_with(
+        &self,
+        controller: Box<dyn frenet_control::Controller>,
+    ) -> Result<crate::Simulation, crate::simulation::BuildError> {
         let n = self.n();
-        let mut b = crate::SimulationBuilder::new(
-            self.model.clone(),
-            self.path_built.clone(),
-            self.controller(),
-        )
-        .q0(&self.q0)
-        .q_dot0(&self.q_dot0)
-        .settings(crate::simulation::RunSettings {
-            duration: self.duration,
-            every: self.every,
-            limits: self.limits,
-        });
+        let mut b =
+            crate::SimulationBuilder::new(self.model.clone(), self.path_built.clone(), controller)
+                .q0(&self.q0)
+                .q_dot0(&self.q_dot0)
+                .settings(crate::simulation::RunSettings {
+                    duration: self.duration,
+                    every: self.every,
+                    limits: self.limits,
+                });
         if self.plant.robot != "nominal" || self.plant.mass_scale != 1.0 {
             b = b.plant_model(self.plant_model.clone());
         }
@@ -771,7 +785,6 @@ impl Scenario {
             ControlMode::Continuous => b.continuous(self.integrator),
         };
         b.build()
-            .expect("a validated scenario builds (its parts were checked at load)")
     }
 }
 

@@ -21,9 +21,9 @@ from typing import Dict
 
 import numpy as np
 
-from ._frenet import Controller, Model, Scenario, __version__, run_raw
+from ._frenet import Controller, Model, Path, Scenario, Tick, __version__, run_raw
 
-__all__ = ["Model", "Scenario", "Controller", "Termination", "RunResult", "run", "__version__"]
+__all__ = ["Model", "Path", "Scenario", "Controller", "Tick", "Termination", "RunResult", "run", "__version__"]
 
 
 @dataclass(frozen=True)
@@ -68,10 +68,31 @@ class RunResult:
         return f"frenet.RunResult({self._table.shape[0]} samples, {self.termination})"
 
 
-def run(scenario: Scenario) -> RunResult:
+def run(scenario: Scenario, law=None, needs=()) -> RunResult:
     """Runs `scenario` as `frenet run` does, without writing files; returns a RunResult.
-    A run that ends early is a result (see `.termination`), not an error."""
+    A run that ends early is a result (see `.termination`), not an error.
+
+    `law`: a joint-torque law written in Python in place of the scenario's
+    `[controller.dynamic]` — a callable (or an object with a `tick` method) called once per
+    step (semi-implicit) or control period (sampled) with a `frenet.Tick` (t, dt, s, q, q_dot,
+    q_dot_ref and e_q_dot of the scenario's kinematic stage, e_d, p, J_v, and the model terms
+    named in `needs`: "mass_matrix", "bias", "gravity"). It returns u (n numbers), or (u, d)
+    with d = -du/dq_dot (n numbers, diagonal) so that the semi-implicit step takes the velocity
+    feedback implicitly. An exception in the law ends the run and is raised here."""
     if not isinstance(scenario, Scenario):
         raise TypeError(f"run: expected a frenet.Scenario, found {type(scenario).__name__}")
-    names, table, summary, (kind, time, detail, text) = run_raw(scenario)
-    return RunResult(names, table, json.loads(summary), Termination(kind, time, detail, text))
+    if law is not None and not callable(law):
+        if callable(getattr(law, "tick", None)):
+            law = law.tick
+        else:
+            raise TypeError(
+                f"run: law must be callable (or have a tick method), found {type(law).__name__}"
+            )
+    if isinstance(needs, str):
+        needs = (needs,)
+    names, table, summary, (kind, time, detail, text) = run_raw(scenario, law, list(needs))
+    summary = json.loads(summary)
+    if law is not None:
+        # The scenario's own law did not run: say what did.
+        summary["scenario"]["dynamic"] = {"type": "python", "law": repr(law), "needs": list(needs)}
+    return RunResult(names, table, summary, Termination(kind, time, detail, text))

@@ -1,7 +1,7 @@
 # Type stubs of frenet (the compiled core is frenet._frenet; see docs/python.md).
 from dataclasses import dataclass
 from os import PathLike
-from typing import Any, Dict, List, Optional, Tuple, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -35,6 +35,20 @@ class Model:
     def coriolis(self, q: ArrayLike, v: ArrayLike, out: Optional[Array] = None) -> Array: ...
     def gravity(self, q: ArrayLike, out: Optional[Array] = None) -> Array: ...
 
+class Path:
+    """A validated path r(s) with its speed profile (docs/path.md)."""
+    def __init__(self, **spec: Any) -> None: ...
+    @staticmethod
+    def load(file: Union[str, PathLike]) -> Path: ...
+    @staticmethod
+    def paper() -> Path: ...
+    def frames(self, s: ArrayLike) -> Dict[str, Any]: ...
+    def s_dot(self, t: float) -> float: ...
+    @property
+    def domain(self) -> Tuple[float, float]: ...
+    @property
+    def source(self) -> str: ...
+
 class Scenario:
     """A validated scenario (file or paper case) and the overrides applied to it."""
     @staticmethod
@@ -44,6 +58,7 @@ class Scenario:
     def set(self, field: str, value: Any) -> None: ...
     def copy(self) -> Scenario: ...
     def model(self) -> Model: ...
+    def built_path(self) -> Path: ...
     def to_json(self) -> str: ...
     @property
     def name(self) -> str: ...
@@ -98,4 +113,22 @@ class RunResult:
     termination: Termination
     def to_pandas(self) -> Any: ...
 
-def run(scenario: Scenario) -> RunResult: ...
+class Tick:
+    """What one call of a Python law sees (frenet.run(scenario, law=...))."""
+    t: float
+    dt: float
+    s: float
+    s_dot_d: float
+    q: Array
+    q_dot: Array
+    q_dot_ref: Array
+    e_q_dot: Array
+    e_d: Array
+    p: Array
+    J_v: Array
+    sigma_min: float
+    mass_matrix: Optional[Array]
+    bias: Optional[Array]
+    gravity: Optional[Array]
+
+def run(scenario: Scenario, law: Optional[Any] = None, needs: Sequence[str] = ()) -> RunResult: ...

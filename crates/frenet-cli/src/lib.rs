@@ -40,6 +40,8 @@ pub enum Command {
     /// Inspect robot models and evaluate kinematics and dynamics.
     #[command(subcommand)]
     Model(cmd::model::ModelCmd),
+    /// Replay runs in 3D in the browser: one self-contained view.html (docs/view.md).
+    View(cmd::view::ViewArgs),
 }
 
 /// Runs the CLI on `args` and returns the process exit code.
@@ -84,5 +86,6 @@ pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> anyhow::Result<u8> {
         Command::Sweep(a) => cmd::sweep::run(a, out),
         Command::Path(c) => cmd::path::run(c, out),
         Command::Model(c) => cmd::model::run(c, out),
+        Command::View(a) => cmd::view::run(a, out),
     }
 }

@@ -401,6 +401,15 @@ impl Model {
         Ok(())
     }
 
+    /// The fixed placement `parent_from_body` of body `i` at q = 0 (rotation, translation [m];
+    /// the joint axis is local z) and whether its joint is prismatic: body i at q is placed by
+    /// `rot · Rz(q_i)`, `trans` (revolute) or `rot`, `trans + rot e_z q_i` (prismatic). For
+    /// consumers that compose the chain themselves (the browser replay of `frenet view`).
+    pub fn body_placement(&self, i: usize) -> (Mat3, Vec3, bool) {
+        let b = &self.bodies[i];
+        (b.rot, b.trans, b.prismatic)
+    }
+
     /// Allocates a workspace for this model.
     pub fn new_data(&self) -> Data {
         Data::new(self)

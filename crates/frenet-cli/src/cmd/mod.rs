@@ -5,3 +5,4 @@ pub mod model;
 pub mod path;
 pub mod run;
 pub mod sweep;
+pub mod view;

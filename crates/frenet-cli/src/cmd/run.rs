@@ -37,6 +37,9 @@ pub struct RunArgs {
     /// No progress bar and no table on stdout.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Also write the 3D replay view.html beside the figures (as `frenet view DIR`, docs/view.md).
+    #[arg(long)]
+    pub view: bool,
 }
 
 /// Loads the scenario named by the arguments (or the built-in paper case), applying the
@@ -112,6 +115,11 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         &result,
         !args.no_plots && scenario.plots(),
     )?;
+    if args.view {
+        let run = crate::cmd::view::load_run(staged.path())?;
+        let page = staged.path().join("view.html");
+        crate::cmd::view::write_page(&page, &[run], &frenet_view::ViewOptions::default(), false)?;
+    }
     let final_dir = staged.commit()?;
     if !args.quiet {
         print_table(out, &scenario, &result, &final_dir)?;

@@ -16,5 +16,8 @@ bash tools/test-python.sh
 # Debian's packages if missing; needs root), and the Kubernetes manifest's structure (no cluster).
 cargo build --locked --profile test -q -p frenet-cli --bin frenet
 bash tools/test-slurm.sh target/debug/frenet
+# The 3D replay in headless Chromium (installed from Debian's packages if missing; needs root):
+# the tip the page computes from q equals timeseries.csv's p to 1e-6 m (docs/view.md).
+bash tools/test-browser.sh target/debug/frenet
 python3 -c 'import yaml' 2>/dev/null || python3 -m pip install -q pyyaml
 python3 tools/check-k8s-job.py deploy/k8s/sweep-job.yaml

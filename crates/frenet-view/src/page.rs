@@ -17,11 +17,12 @@ fn escape_html(s: &str) -> String {
 /// The self-contained page replaying `runs` (overlaid, in the compare colours).
 pub fn render_html(runs: &[ViewRun], opts: &ViewOptions) -> Result<String, ViewError> {
     let data = crate::view_data(runs, opts)?;
-    // Inside <script type="application/json">: no "</" may end the element early (a label
-    // "</script>"); "<\/" is the same JSON string.
+    // Inside <script type="application/json"> no "</script" may end the element early and no
+    // "<!--" start the parser's escaped states (a label "</script>"): every '<' (only ever
+    // inside a JSON string) is written as the same string's escape \u003c.
     let json = serde_json::to_string(&data)
         .expect("a JSON value serializes")
-        .replace("</", "<\\/");
+        .replace('<', "\\u003c");
     let labels: Vec<&str> = runs.iter().map(|r| r.label.as_str()).collect();
     let title = escape_html(&labels.join(" vs "));
     Ok(fill(

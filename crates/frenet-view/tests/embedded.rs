@@ -267,6 +267,7 @@ fn the_page_holds_the_data_and_no_label_ends_its_script() {
     assert_eq!(parsed["runs"][0]["label"], label);
     // One script element of code: the page's own, and no placeholder left.
     assert_eq!(html.matches("<script>").count(), 1);
+    assert!(!json.contains('<'));
     assert!(!html.contains("{{data}}") && !html.contains("{{style}}"));
     assert!(html.contains("&lt;/script&gt;"));
     // Nothing is fetched: no URL to another place in the page.

@@ -123,7 +123,7 @@
   grow([0, 0, 0]);
   const center = scl(add(lo, hi), 0.5);
   const size = Math.max(norm(sub(hi, lo)), 0.1);
-  const home = { target: center, yaw: -2.2, pitch: 0.42, dist: 1.6 * size };
+  const home = { target: center, yaw: -2.2, pitch: 0.42, dist: 1.25 * size };
   const cam = Object.assign({}, home);
   const FOV = 40 * Math.PI / 180;
 
@@ -467,6 +467,13 @@
     g.textAlign = "left";
     g.textBaseline = "top";
     g.fillText(opts.title, L, 3);
+    // Keys after the title (the joints' colours).
+    let kx = L + g.measureText(opts.title).width + 10;
+    for (const k of opts.keys || []) {
+      g.fillStyle = k.color;
+      g.fillText(k.text, kx, 3);
+      kx += g.measureText(k.text).width + 5;
+    }
     if (pw < 10 || ph < 10) return;
     let ylo = opts.ylo, yhi = opts.yhi;
     const tr = opts.log ? (v) => Math.log10(Math.max(v, 1e-300)) : (v) => v;
@@ -491,10 +498,11 @@
     }
     g.textAlign = "center";
     g.textBaseline = "top";
+    // Time ticks, none under the axis name at the right end.
     const xt = niceTicks(t0, t1, Math.max(2, Math.floor(pw / 55)));
-    for (const v of xt) g.fillText(fmt(v), X(v), Tp + ph + 4);
+    for (const v of xt) if (X(v) < L + pw - 40) g.fillText(fmt(v), X(v), Tp + ph + 4);
     g.textAlign = "right";
-    g.fillText("t [s]", L + pw, Tp + ph + 4 + 0 * B);
+    g.fillText("t [s]", L + pw, Tp + ph + 4);
     g.save();
     g.beginPath();
     g.rect(L, Tp, pw, ph);
@@ -576,7 +584,8 @@
       let [a, b] = range(eq, tZoom);
       const m = Math.max(Math.abs(a), Math.abs(b), ...bandVals.map(Math.abs)) * 1.15;
       const uniq = Array.from(new Set(bandVals));
-      plot(document.getElementById("plot-eq"), eq, { title: "ė_q [rad/s], joints 1…" + runs[0].n + " (zoom after " + fmt(tZoom - t0) + " s)", ylo: -m, yhi: m, bands: uniq.length ? [{ values: uniq, label: "±2λ/K_d" }] : [] });
+      const keys = several ? [] : Array.from({ length: visibleRuns()[0].n }, (_, i) => ({ text: String(i + 1), color: JOINT_COLORS[i % JOINT_COLORS.length] }));
+      plot(document.getElementById("plot-eq"), eq, { title: "ė_q [rad/s] after " + fmt(tZoom - t0) + " s, joints", keys: keys, ylo: -m, yhi: m, bands: uniq.length ? [{ values: uniq, label: "±2λ/K_d" }] : [] });
     } else plot(document.getElementById("plot-eq"), [], { title: "ė_q: not recorded", ylo: 0, yhi: 1 });
     // The selected signal.
     const name = sigSelect.value;

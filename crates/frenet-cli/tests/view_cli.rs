@@ -95,6 +95,54 @@ fn run_view_and_view_write_the_page() {
     let d = page_data(&two);
     assert_eq!(d["runs"][1]["label"], "short");
     assert_ne!(d["runs"][0]["color"], d["runs"][1]["color"]);
+
+    // A robot log (t and q only) beside the run: p recomputed from q with the scenario's model
+    // is the run's recorded p.
+    let csv = std::fs::read_to_string(b.join("timeseries.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let keep: Vec<usize> = (0..8)
+        .map(|i| {
+            head.iter()
+                .position(|h| {
+                    *h == if i == 0 {
+                        "t".to_string()
+                    } else {
+                        format!("q{i}")
+                    }
+                })
+                .unwrap()
+        })
+        .collect();
+    let mut log = String::from("t,q1,q2,q3,q4,q5,q6,q7\n");
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        log += &(keep.iter().map(|&j| f[j]).collect::<Vec<_>>().join(",") + "\n");
+    }
+    let log_file = dir.join("robot.csv");
+    std::fs::write(&log_file, log).unwrap();
+    let log_s = log_file.display().to_string();
+    let e = frenet(&["view", &log_s]).0.unwrap_err().to_string();
+    assert!(e.contains("--scenario"), "{e}");
+    let paper = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/paper-helix.toml"
+    );
+    let mixed = dir.join("mixed.html");
+    let mixed_s = mixed.display().to_string();
+    let (r, _) = frenet(&["view", &b_s, &log_s, "--scenario", paper, "--out", &mixed_s]);
+    assert_eq!(r.unwrap(), 0);
+    let d = page_data(&mixed);
+    assert_eq!(d["runs"][1]["label"], "robot");
+    assert_eq!(d["runs"][0]["rows"], d["runs"][1]["rows"]);
+    let (p0, p1) = (
+        d["runs"][0]["p"].as_array().unwrap(),
+        d["runs"][1]["p"].as_array().unwrap(),
+    );
+    assert_eq!(p0.len(), p1.len());
+    for (a, b) in p0.iter().zip(p1) {
+        assert!((a.as_f64().unwrap() - b.as_f64().unwrap()).abs() <= 2e-8);
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 

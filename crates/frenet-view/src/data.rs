@@ -201,7 +201,10 @@ pub fn view_data(runs: &[ViewRun], opts: &ViewOptions) -> Result<Value, ViewErro
         if t.len() < 2 {
             return Err(bad(format!("expected at least 2 rows, found {}", t.len())));
         }
-        if let Some(i) = t.windows(2).position(|w| !(w[1] > w[0])) {
+        if let Some(i) = t
+            .windows(2)
+            .position(|w| w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater))
+        {
             return Err(bad(format!(
                 "column 't': time must increase strictly, row {} has t = {} after {}",
                 i + 1,

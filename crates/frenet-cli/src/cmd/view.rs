@@ -13,10 +13,14 @@ use crate::table::Table;
 /// Arguments of `frenet view`.
 #[derive(Debug, clap::Args)]
 pub struct ViewArgs {
-    /// Run directories (with timeseries.csv and summary.json), overlaid in the compare colours,
-    /// the first drawn opaque.
+    /// Run directories (with timeseries.csv and summary.json) or recorded robot logs (CSV with
+    /// t, q1..qn; needs --scenario), overlaid in the compare colours, the first drawn opaque.
     #[arg(required = true, num_args = 1..)]
     pub runs: Vec<PathBuf>,
+    /// The scenario a recorded log came from (its robot and path; p, r, s, e_d and ė_q are
+    /// recomputed from q as `frenet compare` does).
+    #[arg(long)]
+    pub scenario: Option<PathBuf>,
     /// The page to write [default: RUN/view.html for one run, out/view-<A>-vs-<B>…/view.html
     /// for several].
     #[arg(long)]
@@ -41,8 +45,45 @@ pub struct LoadedRun {
     pub table: Table,
     pub model: Model,
     pub urdf: Option<String>,
-    pub path: Option<frenet_path::Path>,
+    pub path: Option<std::sync::Arc<frenet_path::Path>>,
     pub bands: Vec<(String, f64)>,
+}
+
+/// Loads a recorded robot log with the scenario it came from: the columns of a run recomputed
+/// from its t and q (`frenet compare`'s replay through the scenario's own loop).
+pub fn load_log(file: &Path, scenario: Option<&frenet_sim::Scenario>) -> anyhow::Result<LoadedRun> {
+    let shown = file.display().to_string();
+    let Some(scenario) = scenario else {
+        bail!(
+            "{shown} is a recorded log: pass --scenario FILE (the scenario it came from) so that its robot and path are known"
+        );
+    };
+    let log = Table::read_csv(file)?;
+    let r = crate::cmd::compare::recompute_log(&log, &shown, scenario)?;
+    let mut bands = Vec::new();
+    if let Some((k_d, lambda)) = &r.bounds {
+        bands.extend(
+            k_d.iter()
+                .enumerate()
+                .map(|(i, b)| (format!("e_q_dot{}", i + 1), *b)),
+        );
+        bands.push(("E_norm".to_string(), *lambda));
+    }
+    let urdf = match Model::builtin_urdf(&scenario.robot) {
+        Some(t) => Some(t.to_string()),
+        None => std::fs::read_to_string(&scenario.robot).ok(),
+    };
+    Ok(LoadedRun {
+        label: file
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "log".into()),
+        table: r.table,
+        model: scenario.model().clone(),
+        urdf,
+        path: Some(scenario.built_path().clone()),
+        bands,
+    })
 }
 
 /// The model a summary names: a built-in robot, else the URDF file it was loaded from.
@@ -94,7 +135,7 @@ pub fn load_run(dir: &Path) -> anyhow::Result<LoadedRun> {
     // The path as the run resolved it; without it the page draws the recorded r and no frame.
     let path = match serde_json::from_value::<frenet_path::PathSpec>(sc["path"].clone()) {
         Ok(spec) => match spec.build() {
-            Ok(p) => Some(p),
+            Ok(p) => Some(std::sync::Arc::new(p)),
             Err(e) => {
                 eprintln!(
                     "warning: {}: scenario.path: {e}; the page shows the recorded r only",
@@ -153,7 +194,7 @@ pub fn write_page(
             urdf: r.urdf.clone(),
             names: &r.table.names,
             cols: &r.table.cols,
-            path: r.path.as_ref(),
+            path: r.path.as_deref(),
             bands: r.bands.clone(),
         })
         .collect();
@@ -189,10 +230,21 @@ pub fn run(args: ViewArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
             args.runs.len()
         );
     }
+    let scenario = args
+        .scenario
+        .as_deref()
+        .map(frenet_sim::Scenario::from_file)
+        .transpose()?;
     let mut runs = args
         .runs
         .iter()
-        .map(|d| load_run(d))
+        .map(|d| {
+            if d.is_file() {
+                load_log(d, scenario.as_ref())
+            } else {
+                load_run(d)
+            }
+        })
         .collect::<anyhow::Result<Vec<_>>>()?;
     for (r, l) in runs.iter_mut().zip(&args.labels) {
         r.label = l.clone();

@@ -363,14 +363,14 @@
     const armRgb = ri === 0 ? ARM : mix(ARM, rgb, 0.45);
     const m = r.model;
     const pts = m.chain.map((fi) => ps.frame(fi).o);
-    if (m.visuals.length) {
-      for (const v of m.visuals) addVisual(prims, v, ps.frame(v.frame), v.rgba ? v.rgba.slice(0, 3).map((c) => c * 255) : armRgb, alpha * (v.rgba ? v.rgba[3] : 1));
-    } else {
-      for (let i = 0; i + 1 < pts.length; i++) {
-        if (norm(sub(pts[i + 1], pts[i])) > 1e-6) addCapsule(prims, pts[i], pts[i + 1], m.radius, armRgb, alpha);
-      }
-      for (let i = 0; i + 1 < pts.length; i++) addBall(prims, pts[i], m.radius * 1.25, mix(armRgb, rgb, 0.5), alpha);
+    // The URDF's visuals where it has them, over a thin skeleton (links without a visual stay
+    // visible); else capsules along the chain with joint housings.
+    for (const v of m.visuals) addVisual(prims, v, ps.frame(v.frame), v.rgba ? v.rgba.slice(0, 3).map((c) => c * 255) : armRgb, alpha * (v.rgba ? v.rgba[3] : 1));
+    const rad = m.visuals.length ? 0.3 * m.radius : m.radius;
+    for (let i = 0; i + 1 < pts.length; i++) {
+      if (norm(sub(pts[i + 1], pts[i])) > 1e-6) addCapsule(prims, pts[i], pts[i + 1], rad, armRgb, alpha);
     }
+    for (let i = 0; i + 1 < pts.length; i++) addBall(prims, pts[i], rad * 1.25, mix(armRgb, rgb, 0.5), alpha);
     // The base plate.
     addBall(prims, pts[0], m.radius * 1.6, [90, 96, 110], alpha);
     // Desired path (the whole curve, else the recorded r), the traced path so far.

@@ -50,8 +50,8 @@ def main():
         if not err <= tol:
             sys.exit("check-view: run %d at t = %r s: tip %r from the page's FK, p = %r in the CSV (%.3g m apart)"
                      % (p["run"], p["t"], p["tip"], [px, py, pz], err))
-    print("check-view: %d probes on %d run(s), %s frames: page FK tip vs CSV p within %.2e m (tolerance %g m), no errors"
-          % (len(probes), len(run_dirs), "+".join(str(r["frames"]) for r in status["runs"]), worst, tol))
+    print("check-view: %d probes on %d run(s), %s frames: page FK tip vs CSV p within %.2e m (tolerance %g m), no errors; ready %s ms after navigation"
+          % (len(probes), len(run_dirs), "+".join(str(r["frames"]) for r in status["runs"]), worst, tol, status["ready_ms"]))
 
 
 main()

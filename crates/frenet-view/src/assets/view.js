@@ -9,8 +9,9 @@
   const errors = [];
   let ready = false;
   let info = [];
+  let readyMs = null;
   function report() {
-    statusEl.textContent = JSON.stringify({ ok: ready && errors.length === 0, errors: errors, runs: info });
+    statusEl.textContent = JSON.stringify({ ok: ready && errors.length === 0, errors: errors, runs: info, ready_ms: readyMs });
     document.body.dataset.state = errors.length ? "error" : (ready ? "ready" : "loading");
   }
   window.addEventListener("error", function (e) { errors.push(String(e.message)); report(); });
@@ -750,5 +751,7 @@
   }
   setTime(params.has("t") ? parseFloat(params.get("t")) : t0);
   ready = true;
+  // From the start of navigation to the first picture drawn (and the probes done).
+  readyMs = Math.round(performance.now());
   report();
 })();

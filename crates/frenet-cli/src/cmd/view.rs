@@ -69,9 +69,9 @@ pub fn load_log(file: &Path, scenario: Option<&frenet_sim::Scenario>) -> anyhow:
         );
         bands.push(("E_norm".to_string(), *lambda));
     }
-    let urdf = match Model::builtin_urdf(&scenario.robot) {
+    let urdf = match Model::builtin_urdf(scenario.robot()) {
         Some(t) => Some(t.to_string()),
-        None => std::fs::read_to_string(&scenario.robot).ok(),
+        None => std::fs::read_to_string(scenario.robot()).ok(),
     };
     Ok(LoadedRun {
         label: file

@@ -69,7 +69,7 @@ fn main() -> anyhow::Result<()> {
     let paper = Scenario::paper();
     let model = paper.model().clone();
     let mut data = model.new_data();
-    let g0 = frenet_robot::gravity(&model, &mut data, &paper.q0()).clone();
+    let g0 = frenet_robot::gravity(&model, &mut data, paper.q0()).clone();
     let stage = KinematicStage::new(
         KinematicController::paper(Vector3::repeat(50.0)),
         Vector3::zeros(),
@@ -83,7 +83,7 @@ fn main() -> anyhow::Result<()> {
         g0,
     };
     let mut sim = SimulationBuilder::new(model, paper.built_path().clone(), Box::new(law))
-        .q0(&paper.q0())
+        .q0(paper.q0())
         .settings(frenet_sim::RunSettings {
             duration: 3.0,
             ..Default::default()

@@ -24,7 +24,7 @@ fn swing_energy(friction: &str) -> Vec<f64> {
     cl.u_applied.fill(0.0);
     let n = 7;
     let mut x = vec![0.0; 2 * n];
-    x[..n].copy_from_slice(&s.q0());
+    x[..n].copy_from_slice(s.q0());
     for (i, v) in x[n..].iter_mut().enumerate() {
         *v = 0.5 - 0.1 * i as f64;
     }

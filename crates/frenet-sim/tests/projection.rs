@@ -26,7 +26,7 @@ fn scenario(file: &str, edits: &[(&str, String)]) -> Scenario {
 fn p0(s: &Scenario) -> [f64; 3] {
     let model = s.model();
     let mut data = model.new_data();
-    let p = frenet_robot::position_and_jacobian(model, &mut data, &s.q0(), model.tip());
+    let p = frenet_robot::position_and_jacobian(model, &mut data, s.q0(), model.tip());
     [p.x, p.y, p.z]
 }
 

@@ -284,7 +284,7 @@ fn a_name_that_cannot_name_a_result_directory_is_refused() {
 fn reproduces_names_the_paper_case_or_nothing() {
     let line = "reproduces = \"paper-section-5\"";
     let s = Scenario::from_toml(PAPER_HELIX_TOML, "paper.toml", "paper", None).unwrap();
-    assert_eq!(s.reproduces().as_deref(), Some("paper-section-5"));
+    assert_eq!(s.reproduces(), Some("paper-section-5"));
     let msg = refuse(&[(line, "reproduces = \"the paper\"")]);
     assert_names(
         &msg,

@@ -217,7 +217,7 @@ pub fn recompute_log(
     // Under the orthogonal projection s(0) is the closest point to the log's first p, and each
     // row continues from the previous row's projection.
     let q_first: Vec<f64> = q_cols.iter().map(|c| c[0]).collect();
-    let mut x = cl.initial_state(&q_first, &scenario.q_dot0(), scenario.duration());
+    let mut x = cl.initial_state(&q_first, scenario.q_dot0(), scenario.duration());
     let orthogonal = cl.projection == frenet_control::Projection::Orthogonal;
     let names = frenet_sim::recorder::columns(n, &signals);
     // What a log cannot give: the law's integrated states (e_q, K, ‖E‖ of λ-tracking), the
@@ -666,7 +666,7 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     if let Some(s) = &scenario {
         for inp in &inputs {
             if let Some(r) = &inp.robot
-                && !same_robot(r, &s.robot())
+                && !same_robot(r, s.robot())
             {
                 bail!(
                     "{}: robots differ: it ran on '{r}', the scenario is for '{}'",

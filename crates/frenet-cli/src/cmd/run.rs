@@ -82,7 +82,7 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     }?;
     let dir = match &args.out {
         Some(d) => d.clone(),
-        None => crate::outdir::default_result_dir(&scenario.name())?,
+        None => crate::outdir::default_result_dir(scenario.name())?,
     };
     // Refuse before running anything.
     let staged = StagedDir::create(&dir, args.force, "summary.json")?;
@@ -163,7 +163,7 @@ pub fn write_results(
         let lambda = band_of("E_norm").unwrap_or(f64::NAN);
         let table = crate::table::Table::from_recorder(&result.recorder);
         let runs = [RunSeries {
-            label: &scenario.name(),
+            label: scenario.name(),
             rec: &table,
             style: LineStyle::Solid,
             color: 0,
@@ -178,8 +178,7 @@ fn print_table(out: &mut dyn Write, s: &Scenario, r: &RunResult, dir: &Path) -> 
     let after1 = m.e_d_norm.after.iter().find(|w| w.from == 1.0);
     // The paper's figures only beside a run that reproduces its case (`reproduces` in the file)
     // with its law (not after `--set controller.dynamic.type=pid`).
-    let reproduces_paper = s.reproduces().as_deref()
-        == Some(frenet_sim::reproduces::PAPER_SECTION_5)
+    let reproduces_paper = s.reproduces() == Some(frenet_sim::reproduces::PAPER_SECTION_5)
         && matches!(
             s.dynamic(),
             frenet_sim::scenario::DynamicLaw::LambdaTracking { .. }

@@ -32,10 +32,10 @@ pub struct ViewArgs {
     #[arg(long, value_delimiter = ',', num_args = 1..)]
     pub labels: Vec<String>,
     /// Simulated time between displayed frames [s].
-    #[arg(long, default_value_t = ViewOptions::default().frame_step)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = ViewOptions::default().frame_step)]
     pub frame_step: f64,
     /// At most this many frames per run (a longer run gets a larger step).
-    #[arg(long, default_value_t = ViewOptions::default().max_frames)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = ViewOptions::default().max_frames)]
     pub max_frames: usize,
 }
 

@@ -1,25 +1,20 @@
 //! `frenet.Controller`: the scenario's law as a sampled controller, one `tick(t, q, q̇) → u`
 //! per control period, for driving another simulator or a real arm's loop. It is the
 //! simulator's own sampled loop (frenet_sim::ClosedLoop: `control_with` at the period's start,
-//! then the law's discrete state update and s += T·φ·ṡ_d), without the plant.
+//! then the law's discrete state update and s += T·φ·ṡ_d), without the plant:
+//! [`frenet_sim::DrivenController`], shared with `frenet live` and the C ABI.
 
 use numpy::PyArrayDyn;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use frenet_sim::scenario::{ControlMode, IntegratorKind};
-use frenet_sim::{ClosedLoop, Plant};
+use frenet_sim::DrivenController;
 
 use crate::arrays::{In, produce, states};
 use crate::guard::guard;
 use crate::scenario::Scenario;
 
-/// The loop without its plant, and x = (q, q̇, states, s) for the next tick.
-struct Inner {
-    cl: ClosedLoop,
-    x: Vec<f64>,
-    x0: Vec<f64>,
-}
+type Inner = DrivenController;
 
 /// The scenario's controller, stateful (the law's states and the path parameter s).
 #[pyclass(module = "frenet")]
@@ -47,43 +42,19 @@ impl Controller {
     fn new(scenario: &Scenario, period: Option<f64>) -> PyResult<Controller> {
         guard(|| {
             let sc = &scenario.inner;
-            let period = match (period, sc.control(), sc.integrator()) {
-                (Some(p), _, _) => p,
-                (None, ControlMode::Sampled { rate, .. }, _) => 1.0 / rate,
-                (
-                    None,
-                    ControlMode::Continuous,
-                    IntegratorKind::SemiImplicit { step } | IntegratorKind::Rk4 { step },
-                ) => step,
-                (None, ControlMode::Continuous, IntegratorKind::Radau5 { .. }) => {
-                    return Err(PyValueError::new_err(
-                        "period: the scenario's integrator is radau5 (adaptive, no fixed period); \
-                         give period= [s]",
-                    ));
-                }
+            let period = match period {
+                Some(p) => p,
+                None => frenet_sim::driven::scenario_period(sc).map_err(|m| {
+                    PyValueError::new_err(m.replace("give the period [s]", "give period= [s]"))
+                })?,
             };
             if !(period.is_finite() && period > 0.0) {
                 return Err(PyValueError::new_err(format!(
                     "period: expected a positive number of seconds, found {period}"
                 )));
             }
-            let model = sc.model().clone();
-            let plant = Plant {
-                model: model.clone(),
-                friction: None,
-                saturation: None,
-                nominal: true,
-            };
-            let mut cl = ClosedLoop::new(model, plant, sc.built_path().clone(), sc.controller());
-            // s(0) as the simulator finds it (under the orthogonal projection: the closest point
-            // to p(q0), searched over what the profile covers in the scenario's duration).
-            let x0 = cl.initial_state(sc.q0(), sc.q_dot0(), sc.duration());
             Ok(Controller {
-                inner: std::sync::Mutex::new(Inner {
-                    cl,
-                    x: x0.clone(),
-                    x0,
-                }),
+                inner: std::sync::Mutex::new(DrivenController::from_scenario(sc)),
                 period,
             })
         })
@@ -108,9 +79,8 @@ impl Controller {
                 )));
             }
             let period = self.period;
-            let Inner { cl, x, .. } = self.inner();
-            let l = cl.layout;
-            let n = l.n;
+            let d = self.inner();
+            let n = d.n();
             let q = states(&q, "q", n)?;
             let q_dot = states(&q_dot, "q_dot", n)?;
             for (s, name) in [(&q, "q"), (&q_dot, "q_dot")] {
@@ -120,22 +90,16 @@ impl Controller {
                     )));
                 }
             }
-            x[l.q()].copy_from_slice(&q.data);
-            x[l.q_dot()].copy_from_slice(&q_dot.data);
-            cl.control_with(t, x, &q_dot.data);
-            let u = produce(py, None, &[n], out, |_, o| {
-                o.copy_from_slice(cl.out.u.as_slice())
-            })?;
-            cl.advance_controller(x, period);
+            let u_now = d.tick(t, &q.data, &q_dot.data).u.as_slice();
+            let u = produce(py, None, &[n], out, |_, o| o.copy_from_slice(u_now))?;
+            d.advance(period);
             Ok(u)
         })
     }
 
     /// Back to the initial states and s (the scenario's start).
     fn reset(&mut self) {
-        let Inner { cl, x, x0 } = self.inner();
-        x.copy_from_slice(x0);
-        cl.projection_failure = None;
+        self.inner().reset();
     }
 
     /// The control period [s].
@@ -147,40 +111,38 @@ impl Controller {
     /// Number of joints.
     #[getter]
     fn n(&mut self) -> usize {
-        self.inner().cl.layout.n
+        self.inner().n()
     }
 
     /// The path parameter s for the next tick [m].
     #[getter]
     fn s(&mut self) -> f64 {
-        let i = self.inner();
-        i.x[i.cl.layout.s()]
+        self.inner().s()
     }
 
     /// The law's state names (e.g. e_q1…e_q7, K for lambda-tracking).
     #[getter]
     fn state_names(&mut self) -> Vec<String> {
-        self.inner().cl.controller.state_names()
+        self.inner().closed_loop().controller.state_names()
     }
 
     /// The law's states for the next tick.
     #[getter]
     fn states(&mut self) -> Vec<f64> {
-        let i = self.inner();
-        i.x[i.cl.layout.states()].to_vec()
+        self.inner().states().to_vec()
     }
 
     /// e_d = (e_T, e_N, e_B) of the last tick [m], eq. (12).
     #[getter]
     fn e_d(&mut self) -> [f64; 3] {
-        let e = &self.inner().cl.out.e_d;
+        let e = &self.inner().out().e_d;
         [e.x, e.y, e.z]
     }
 
     /// The tip position p of the last tick [m].
     #[getter]
     fn p(&mut self) -> [f64; 3] {
-        let p = &self.inner().cl.p;
+        let p = &self.inner().closed_loop().p;
         [p.x, p.y, p.z]
     }
 
@@ -188,12 +150,12 @@ impl Controller {
     /// the run there; u is then the law's at the last good s), else None.
     #[getter]
     fn projection_failure(&mut self) -> Option<String> {
-        self.inner().cl.projection_failure.map(|e| e.to_string())
+        self.inner().closed_loop().projection_failure.map(|e| e.to_string())
     }
 
     /// Whether the last tick found the task Jacobian singular (u is then the law's fallback).
     #[getter]
     fn singular(&mut self) -> bool {
-        self.inner().cl.out.status == frenet_control::Status::Singular
+        self.inner().out().status == frenet_control::Status::Singular
     }
 }

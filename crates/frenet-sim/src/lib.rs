@@ -2,6 +2,7 @@
 //! closed loop as an ODE, stiff-aware integrators, terminations, metrics.
 
 pub mod closed_loop;
+pub mod driven;
 pub mod effects;
 pub mod integrators;
 pub mod metrics;
@@ -20,6 +21,7 @@ pub mod timing;
 pub mod values;
 
 pub use closed_loop::{ClosedLoop, Plant};
+pub use driven::DrivenController;
 pub use overrides::Override;
 pub use run::{RunResult, RunStats, simulate};
 pub use scenario::{Scenario, ScenarioError};

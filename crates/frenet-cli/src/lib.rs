@@ -34,6 +34,10 @@ pub enum Command {
     Compare(cmd::compare::CompareArgs),
     /// Run a sweep plan: many runs over scenario fields, one results table (docs/sweep.md).
     Sweep(cmd::sweep::SweepArgs),
+    /// Run a scenario's law on an arm in real time with the guards (docs/realtime.md).
+    Live(cmd::live::LiveArgs),
+    /// Serve a scenario's plant over the UDP protocol of `frenet live` (docs/realtime.md).
+    ArmSim(cmd::live::ArmSimArgs),
     /// Inspect and sample paths (`[path]` tables of scenario or path files).
     #[command(subcommand)]
     Path(cmd::path::PathCmd),
@@ -84,6 +88,8 @@ pub fn run(cli: Cli, out: &mut dyn std::io::Write) -> anyhow::Result<u8> {
         Command::Compare(a) => cmd::compare::run(a, out),
         Command::Bench(a) => cmd::bench::run(a, out),
         Command::Sweep(a) => cmd::sweep::run(a, out),
+        Command::Live(a) => cmd::live::live(a, out),
+        Command::ArmSim(a) => cmd::live::arm_sim(a, out),
         Command::Path(c) => cmd::path::run(c, out),
         Command::Model(c) => cmd::model::run(c, out),
         Command::View(a) => cmd::view::run(a, out),

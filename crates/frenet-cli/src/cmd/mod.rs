@@ -1,6 +1,7 @@
 //! One module per subcommand.
 pub mod bench;
 pub mod compare;
+pub mod live;
 pub mod model;
 pub mod path;
 pub mod run;

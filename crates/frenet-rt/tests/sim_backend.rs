@@ -1,0 +1,70 @@
+//! The `sim` backend in real time (short runs): packets arrive through the injected faults,
+//! and a backend that stops sending trips `stale-state`. The deadline guards are loosened: the
+//! machine running the tests is shared, and what is tested here is the backend.
+
+use std::sync::atomic::AtomicBool;
+
+use frenet_rt::log::log_channel;
+use frenet_rt::sim::{SimFaults, SimRobot};
+use frenet_rt::{
+    GuardConfig, LiveOutcome, LiveSettings, MonotonicClock, StopReason, log_columns, run_live,
+};
+use frenet_sim::{DrivenController, Scenario};
+
+fn live(duration: f64, faults: SimFaults) -> LiveOutcome {
+    let f = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenarios/paper-experiment-like.toml");
+    let sc = Scenario::from_file(&f).unwrap();
+    let mut ctrl = DrivenController::from_scenario(&sc);
+    let mut robot = SimRobot::start(&sc, 1e-3, faults).unwrap();
+    let mut guards = GuardConfig::for_model(sc.model(), None);
+    guards.missed_in_row = u32::MAX;
+    guards.missed_in_window = u32::MAX;
+    let set = LiveSettings {
+        period: 1e-3,
+        duration,
+        guards,
+    };
+    let (mut q, w) = log_channel(std::io::sink(), &log_columns(&ctrl), 4096).unwrap();
+    let stop = AtomicBool::new(false);
+    let o = run_live(
+        &mut robot,
+        &mut MonotonicClock::new(),
+        &mut ctrl,
+        &set,
+        &mut q,
+        &stop,
+    );
+    drop(q);
+    w.finish("").unwrap();
+    o
+}
+
+#[test]
+fn latency_jitter_drops_and_late_packets_are_ridden_through() {
+    let o = live(
+        0.3,
+        SimFaults {
+            latency: 3e-4,
+            jitter: 2e-4,
+            drop: 0.05,
+            late: 0.02,
+            late_by: 3e-3,
+            seed: 7,
+        },
+    );
+    assert_eq!(o.reason, StopReason::Completed, "{}", o.trip);
+}
+
+#[test]
+fn a_silent_arm_trips_stale_state() {
+    let o = live(
+        0.3,
+        SimFaults {
+            drop: 1.0,
+            ..SimFaults::default()
+        },
+    );
+    // Its first packet (before the thread starts) is all the loop ever gets.
+    assert_eq!(o.reason, StopReason::StaleState, "{}", o.trip);
+}

@@ -146,8 +146,9 @@ pub struct GuardConfig {
 
 impl GuardConfig {
     /// The model's limits: torque = the continuous rating (URDF effort; unlimited where not
-    /// given), velocity = URDF velocity, positions = URDF limits; torque rate 1000 N·m/s
-    /// (libfranka's); margin 0.05 rad; ‖e_d‖ ≤ 0.05 m; K ≤ `k_max` (the law's, else 100);
+    /// given), velocity = URDF velocity, positions = URDF limits; torque rate 10⁴ N·m/s (10 N·m
+    /// per 1 ms tick; the paper's law reaches 5.7·10³ on the Gen3 in a live sim run, libfranka's
+    /// 10³ trips in its first 0.1 s); margin 0.05 rad; ‖e_d‖ ≤ 0.05 m; K ≤ `k_max` (the law's, else 100);
     /// 5 missed deadlines in a row or 50 in 1000 ticks; stale after 20 ticks; seq gaps above
     /// 10; stop damping 5 N·m·s/rad (large joints) / 2 (small, effort < 20 N·m), still below
     /// 0.01 rad/s for 0.1 s, at most 2 s.
@@ -160,7 +161,7 @@ impl GuardConfig {
         GuardConfig {
             torque_limit: j.iter().map(|j| opt(j.effort_limit)).collect(),
             torque_mode: TorqueLimitMode::Clamp,
-            torque_rate: vec![1000.0; j.len()],
+            torque_rate: vec![10_000.0; j.len()],
             q_lower: j
                 .iter()
                 .map(|j| j.lower.unwrap_or(f64::NEG_INFINITY))

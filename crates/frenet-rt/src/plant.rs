@@ -25,13 +25,13 @@ impl PlantSim {
     /// `substeps` when sampled, else 4).
     pub fn from_scenario(sc: &Scenario) -> PlantSim {
         let n = sc.n();
-        let substeps = match sc.control {
+        let substeps = match sc.control() {
             frenet_sim::scenario::ControlMode::Sampled { substeps, .. } => substeps.max(1),
             frenet_sim::scenario::ControlMode::Continuous => 4,
         };
         let mut x = vec![0.0; 2 * n];
-        x[..n].copy_from_slice(&sc.q0);
-        x[n..].copy_from_slice(&sc.q_dot0);
+        x[..n].copy_from_slice(sc.q0());
+        x[n..].copy_from_slice(sc.q_dot0());
         PlantSim {
             sim: sc.simulation(),
             rk4: Rk4::new(2 * n),

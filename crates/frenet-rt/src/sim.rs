@@ -95,20 +95,29 @@ fn plant_thread(mut plant: PlantSim, sh: Arc<Shared>, period: f64, f: SimFaults)
     let start = Instant::now();
     let mut k: u64 = 0;
     while !sh.quit.load(Ordering::Relaxed) {
-        k += 1;
-        let deadline = start + Duration::from_secs_f64(k as f64 * period);
+        let deadline = start + Duration::from_secs_f64((k + 1) as f64 * period);
         if let Some(wait) = deadline.checked_duration_since(Instant::now()) {
             std::thread::sleep(wait);
         }
+        // Woken m periods late (this thread shares the machine): the plant advances the m
+        // periods and sends one packet, as an arm whose clock runs on would; no burst of
+        // stale packets.
+        let now_k = ((start.elapsed().as_secs_f64() / period).floor() as u64).max(k + 1);
         if sh.hold.load(Ordering::Relaxed) && !plant.is_held() {
             plant.hold();
         }
-        if sh.commanded.load(Ordering::Acquire) {
+        let commanded = sh.commanded.load(Ordering::Acquire);
+        if commanded {
             u.copy_from_slice(&sh.command.lock().unwrap_or_else(|p| p.into_inner()));
-            plant.step(&u, period);
-        } else {
-            plant.idle(period);
         }
+        for _ in k..now_k {
+            if commanded {
+                plant.step(&u, period);
+            } else {
+                plant.idle(period);
+            }
+        }
+        k = now_k;
         let now = start.elapsed().as_secs_f64();
         let mut pkt = spare.pop().unwrap_or_else(|| RobotState::new(n));
         plant.packet(&mut pkt);

@@ -66,7 +66,7 @@ fn torque_limit_clamp() {
 
 #[test]
 fn torque_rate() {
-    let r = run(0.2, AT, Sabotage::AddU(3.0), StateFault::None, |_| {});
+    let r = run(0.2, AT, Sabotage::AddU(25.0), StateFault::None, |_| {});
     check_stop(&r, StopReason::TorqueRate);
     assert_eq!(r.outcome.trip.tick, AT);
     assert_eq!(r.outcome.trip.joint, Some(1));

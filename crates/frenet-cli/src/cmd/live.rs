@@ -62,6 +62,9 @@ pub struct LiveArgs {
     /// Torques above the limit: clamped, or a stop.
     #[arg(long, value_enum, default_value = "clamp")]
     pub torque_limit: TorqueMode,
+    /// The torque-rate limit [N·m/s] on every joint [default: GuardConfig::for_model's].
+    #[arg(long)]
+    pub torque_rate: Option<f64>,
     /// The ‖e_d‖ bound [m].
     #[arg(long, default_value_t = 0.05)]
     pub e_d_max: f64,
@@ -169,10 +172,10 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     };
     let dir = match &args.out {
         Some(d) => d.clone(),
-        None => crate::outdir::default_result_dir(&format!("live-{}", sc.name))?,
+        None => crate::outdir::default_result_dir(&format!("live-{}", sc.name()))?,
     };
     let staged = StagedDir::create(&dir, args.force, "live.json")?;
-    let k_max = match &sc.dynamic {
+    let k_max = match sc.dynamic() {
         frenet_sim::scenario::DynamicLaw::LambdaTracking { k_max, .. } => *k_max,
         _ => None,
     };
@@ -182,9 +185,15 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         TorqueMode::Stop => TorqueLimitMode::Stop,
     };
     guards.e_d_max = args.e_d_max;
+    if let Some(r) = args.torque_rate {
+        if !(r > 0.0) {
+            bail!("--torque-rate: expected a positive number of N·m/s, found {r}");
+        }
+        guards.torque_rate.fill(r);
+    }
     let set = LiveSettings {
         period,
-        duration: sc.duration,
+        duration: sc.duration(),
         guards,
     };
     let mut ctrl = DrivenController::from_scenario(&sc);
@@ -245,7 +254,7 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     let us = |p: frenet_rt::timing::Percentiles| serde_json::json!({"p50": p.p50, "p99": p.p99, "max": p.max});
     let tm = &o.timing;
     let summary = serde_json::json!({
-        "scenario": sc.name,
+        "scenario": sc.name(),
         "robot": args.robot,
         "period": period,
         "stop": {
@@ -277,7 +286,7 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     writeln!(
         out,
         "frenet live {}: {} ({} ticks at {} Hz, {}{})",
-        sc.name,
+        sc.name(),
         o.trip,
         o.ticks,
         1.0 / period,
@@ -348,7 +357,7 @@ pub fn arm_sim(args: ArmSimArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     writeln!(
         out,
         "frenet arm-sim: {} ({} joints) on {addr}, a state every {} s",
-        sc.name,
+        sc.name(),
         sc.n(),
         period
     )?;

@@ -224,9 +224,9 @@ pub fn run_with_sink(
         sc.model().clone(),
         sc.built_path().clone(),
         law,
-        &sc.q0,
-        &sc.q_dot0,
-        sc.duration,
+        sc.q0(),
+        sc.q_dot0(),
+        sc.duration(),
     );
     let clock = FakeClock::new();
     let stop = Arc::new(AtomicBool::new(false));

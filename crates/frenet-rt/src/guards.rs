@@ -112,7 +112,8 @@ pub struct GuardConfig {
     /// |u_i| ≤ torque_limit_i [N·m].
     pub torque_limit: Vec<f64>,
     pub torque_mode: TorqueLimitMode,
-    /// |Δu_i| per second [N·m/s] between consecutive commands (checked from the second tick).
+    /// |Δu_i| per second [N·m/s] between consecutive commands, over the measured time between
+    /// them (checked from the second command; the bounded stop keeps to it per period).
     pub torque_rate: Vec<f64>,
     /// Position limits [rad] (±∞ for a continuous joint).
     pub q_lower: Vec<f64>,
@@ -234,12 +235,13 @@ impl GuardConfig {
     }
 
     /// The command guards on the law's u (clamped in place under `Clamp`), given the last
-    /// command sent (`None` at the first tick), the period, ‖e_d‖ and K. Allocation-free.
+    /// command sent (`None` at the first tick), the measured time `dt` since it was sent, ‖e_d‖
+    /// and K. Allocation-free.
     pub fn check_command(
         &self,
         u: &mut [f64],
         u_last: Option<&[f64]>,
-        period: f64,
+        dt: f64,
         e_d_norm: f64,
         k: Option<f64>,
     ) -> Option<(StopReason, Option<usize>, f64, f64)> {
@@ -270,13 +272,13 @@ impl GuardConfig {
         }
         if let Some(last) = u_last {
             for i in 0..u.len() {
-                let max = self.torque_rate[i] * period;
+                let max = self.torque_rate[i] * dt;
                 let du = u[i] - last[i];
                 if du.abs() > max * (1.0 + 1e-12) {
                     return Some((
                         StopReason::TorqueRate,
                         Some(i),
-                        du / period,
+                        du / dt,
                         self.torque_rate[i],
                     ));
                 }

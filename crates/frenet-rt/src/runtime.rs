@@ -121,6 +121,7 @@ pub fn run_live(
     let mut window = vec![false; gd.missed_window.max(1) as usize];
     let mut missed_in_window = 0u32;
     let mut t_prev: Option<f64> = None;
+    let mut t_sent = 0.0;
     let mut tripped: Option<Trip> = None;
     let mut still_since: Option<f64> = None;
     let mut stop_ticks = 0u64;
@@ -201,7 +202,7 @@ pub fn run_live(
                 gd.check_command(
                     &mut u,
                     have_last.then_some(&u_last[..]),
-                    period,
+                    t - t_sent,
                     e_d_norm,
                     k_gain,
                 )
@@ -215,6 +216,7 @@ pub fn run_live(
                     robot.send(k, &u);
                     u_last.copy_from_slice(&u);
                     have_last = true;
+                    t_sent = t;
                     sent = true;
                 }
             }

@@ -155,12 +155,7 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         Box::new(SimRobot::start(&sc, period, faults).context("cannot start the sim backend")?)
     } else if let Some(a) = args.robot.strip_prefix("udp://") {
         let addr = loopback(a).map_err(|m| anyhow::anyhow!("--robot {m}"))?;
-        if faults
-            != (SimFaults {
-                seed: args.seed,
-                ..SimFaults::default()
-            })
-        {
+        if [args.latency, args.jitter, args.drop, args.late] != [0.0; 4] {
             bail!("--latency/--jitter/--drop/--late are faults of the sim backend, not of udp");
         }
         Box::new(UdpRobot::connect(addr, sc.n()).with_context(|| format!("cannot reach {addr}"))?)

@@ -1,0 +1,130 @@
+//! `frenet live` end to end (short runs, real time): against the `sim` backend its log, replayed
+//! at its logged tick times through the sampled simulator's closed loop (`frenet compare`'s
+//! recompute_log), gives the logged path error to 1e-5 m; against `frenet arm-sim --udp` in
+//! another process it completes.
+
+use clap::Parser;
+use frenet_cli::Cli;
+use frenet_cli::table::Table;
+
+fn frenet(args: &[&str]) -> (anyhow::Result<u8>, String) {
+    let cli = Cli::try_parse_from(std::iter::once("frenet").chain(args.iter().copied())).unwrap();
+    let mut out = Vec::new();
+    let r = frenet_cli::run(cli, &mut out);
+    (r, String::from_utf8(out).unwrap())
+}
+
+fn scenario_file() -> String {
+    format!(
+        "{}/../../scenarios/paper-experiment-like.toml",
+        env!("CARGO_MANIFEST_DIR")
+    )
+}
+
+fn tmp(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("frenet-live-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn a_live_log_replayed_at_its_tick_times_gives_its_path_error() {
+    let dir = tmp("replay");
+    let out = dir.join("live");
+    let sc = scenario_file();
+    let (r, text) = frenet(&[
+        "live",
+        &sc,
+        "--robot",
+        "sim",
+        "--duration",
+        "1",
+        "--realtime",
+        "off",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(r.is_ok(), "{r:?} {text}");
+    let log = Table::read_csv(&out.join("log.csv")).unwrap();
+    let stopping = log.col("stopping");
+    let law: Vec<usize> = (0..log.rows()).filter(|&i| stopping[i] == 0.0).collect();
+    assert!(law.len() > 900, "{} law ticks", law.len());
+    // The log's t, q, q̇ only: s comes from the profile at the logged tick times.
+    let mut replay = Table::default();
+    for name in log.names.iter().filter(|n| *n == "t" || n.starts_with('q')) {
+        let c = log.col(name);
+        replay.push(name.clone(), law.iter().map(|&i| c[i]).collect());
+    }
+    let scenario = frenet_sim::Scenario::from_file(std::path::Path::new(&sc)).unwrap();
+    let rec = frenet_cli::cmd::compare::recompute_log(&replay, "log.csv", &scenario).unwrap();
+    let e = rec.table.col("e_d_norm");
+    let (e1, e2, e3) = (log.col("e_d1"), log.col("e_d2"), log.col("e_d3"));
+    let mut worst = 0.0_f64;
+    for (k, &i) in law.iter().enumerate() {
+        let logged = (e1[i] * e1[i] + e2[i] * e2[i] + e3[i] * e3[i]).sqrt();
+        worst = worst.max((e[k] - logged).abs());
+    }
+    assert!(worst < 1e-5, "replayed ‖e_d‖ differs by {worst} m");
+    // A real path error, not zeros on both sides.
+    assert!(e.iter().cloned().fold(0.0, f64::max) > 1e-3);
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("live.json")).unwrap()).unwrap();
+    assert_eq!(json["stop"]["reason"], "completed", "{json}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn live_against_arm_sim_over_udp_in_another_process() {
+    let dir = tmp("udp");
+    let out = dir.join("live");
+    let sc = scenario_file();
+    let port = std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr = format!("127.0.0.1:{port}");
+    let mut arm = std::process::Command::new(env!("CARGO_BIN_EXE_frenet"))
+        .args(["arm-sim", "--udp", &addr, "--scenario", &sc, "--idle", "2"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let url = format!("udp://{addr}");
+    let (r, text) = frenet(&[
+        "live",
+        &sc,
+        "--robot",
+        &url,
+        "--duration",
+        "0.5",
+        "--realtime",
+        "off",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let status = arm.wait().unwrap();
+    assert!(status.success());
+    assert!(r.is_ok(), "{r:?} {text}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("live.json")).unwrap()).unwrap();
+    assert_eq!(json["stop"]["reason"], "completed", "{json}");
+    assert!(json["ticks"].as_u64().unwrap() >= 500);
+    let mut arm_out = String::new();
+    std::io::Read::read_to_string(&mut arm.stdout.take().unwrap(), &mut arm_out).unwrap();
+    assert!(arm_out.contains("ended in its hold"), "{arm_out}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn refusals() {
+    let sc = scenario_file();
+    let (r, _) = frenet(&["live", &sc, "--robot", "udp://10.0.0.1:9000"]);
+    assert!(format!("{:#}", r.unwrap_err()).contains("loopback"));
+    let (r, _) = frenet(&["live", &sc, "--robot", "serial"]);
+    assert!(format!("{:#}", r.unwrap_err()).contains("expected sim or udp://"));
+    let (r, _) = frenet(&["live", &sc, "--robot", "udp://127.0.0.1:9", "--drop", "0.1"]);
+    assert!(format!("{:#}", r.unwrap_err()).contains("sim backend"));
+    let (r, _) = frenet(&["arm-sim", "--udp", "0.0.0.0:9000"]);
+    assert!(format!("{:#}", r.unwrap_err()).contains("loopback"));
+}

@@ -59,8 +59,15 @@ fn uniform(state: &mut u64) -> f64 {
 }
 
 impl SimRobot {
-    /// Starts the plant of `sc` stepping every `period` seconds.
-    pub fn start(sc: &Scenario, period: f64, faults: SimFaults) -> std::io::Result<SimRobot> {
+    /// Starts the plant of `sc` stepping every `period` seconds; with `realtime_cpu`, its
+    /// thread asks for SCHED_FIFO (below the loop's priority) pinned to that CPU, as the arm's
+    /// own controller would have its own processor.
+    pub fn start(
+        sc: &Scenario,
+        period: f64,
+        faults: SimFaults,
+        realtime_cpu: Option<usize>,
+    ) -> std::io::Result<SimRobot> {
         let mut plant = PlantSim::from_scenario(sc);
         let n = plant.n();
         let mut first = RobotState::new(n);
@@ -75,7 +82,13 @@ impl SimRobot {
         let sh = shared.clone();
         let thread = std::thread::Builder::new()
             .name("frenet-sim-arm".into())
-            .spawn(move || plant_thread(plant, sh, period, faults))?;
+            .spawn(move || {
+                if let Some(cpu) = realtime_cpu {
+                    // What it gets is not required: the loop's report is the one that counts.
+                    let _ = crate::realtime::enter_realtime(70, cpu);
+                }
+                plant_thread(plant, sh, period, faults)
+            })?;
         Ok(SimRobot {
             shared,
             n,

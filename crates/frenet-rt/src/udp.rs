@@ -309,11 +309,14 @@ pub fn serve(
     let start = Instant::now();
     let mut k: u64 = 0;
     loop {
-        k += 1;
-        let deadline = start + Duration::from_secs_f64(k as f64 * period);
+        let deadline = start + Duration::from_secs_f64((k + 1) as f64 * period);
         if let Some(w) = deadline.checked_duration_since(Instant::now()) {
             std::thread::sleep(w);
         }
+        // Woken m periods late: the plant advances the m periods, one state is sent (no burst).
+        let now_k = ((start.elapsed().as_secs_f64() / period).floor() as u64).max(k + 1);
+        let steps = now_k - k;
+        k = now_k;
         loop {
             match sock.recv_from(&mut rx) {
                 Ok((len, from)) => match decode_command(&rx[..len], &mut cmd) {
@@ -344,10 +347,12 @@ pub fn serve(
         if peer.is_some() && last_heard.elapsed() > idle {
             return Ok(rep);
         }
-        if commanded {
-            plant.step(&u, period);
-        } else {
-            plant.idle(period);
+        for _ in 0..steps {
+            if commanded {
+                plant.step(&u, period);
+            } else {
+                plant.idle(period);
+            }
         }
         if let Some(p) = peer {
             plant.packet(&mut st);

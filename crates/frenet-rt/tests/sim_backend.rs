@@ -16,7 +16,7 @@ fn live(duration: f64, faults: SimFaults) -> LiveOutcome {
         .join("../../scenarios/paper-experiment-like.toml");
     let sc = Scenario::from_file(&f).unwrap();
     let mut ctrl = DrivenController::from_scenario(&sc);
-    let mut robot = SimRobot::start(&sc, 1e-3, faults).unwrap();
+    let mut robot = SimRobot::start(&sc, 1e-3, faults, None).unwrap();
     let mut guards = GuardConfig::for_model(sc.model(), None);
     guards.missed_in_row = u32::MAX;
     guards.missed_in_window = u32::MAX;

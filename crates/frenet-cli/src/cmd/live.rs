@@ -151,8 +151,16 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         late_by: args.late_by,
         seed: args.seed,
     };
+    let cpu = args
+        .cpu
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(0, |n| n.get() - 1));
     let mut robot: Box<dyn Robot> = if args.robot == "sim" {
-        Box::new(SimRobot::start(&sc, period, faults).context("cannot start the sim backend")?)
+        // The simulated arm's thread on another CPU than the loop's when there is one.
+        let arm_cpu = (args.realtime != Realtime::Off).then_some(if cpu == 0 { 1 } else { 0 });
+        Box::new(
+            SimRobot::start(&sc, period, faults, arm_cpu)
+                .context("cannot start the sim backend")?,
+        )
     } else if let Some(a) = args.robot.strip_prefix("udp://") {
         let addr = loopback(a).map_err(|m| anyhow::anyhow!("--robot {m}"))?;
         if [args.latency, args.jitter, args.drop, args.late] != [0.0; 4] {
@@ -204,9 +212,6 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     let stop = interrupt_flag();
     stop.store(false, Ordering::SeqCst);
     let realtime = args.realtime;
-    let cpu = args
-        .cpu
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(0, |n| n.get() - 1));
     // The loop in its own thread, so that only it gets SCHED_FIFO (threads started after it
     // would inherit the policy).
     let joined =
@@ -349,6 +354,9 @@ pub fn arm_sim(args: ArmSimArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     };
     let period = frenet_sim::driven::scenario_period(&sc).map_err(anyhow::Error::msg)?;
     let sock = std::net::UdpSocket::bind(addr).with_context(|| format!("cannot bind {addr}"))?;
+    // The arm's own controller runs at high priority on its own CPU where permitted (CPU 0;
+    // `frenet live` pins its loop to the last one).
+    let rt = enter_realtime(70, 0);
     writeln!(
         out,
         "frenet arm-sim: {} ({} joints) on {addr}, a state every {} s",
@@ -356,6 +364,7 @@ pub fn arm_sim(args: ArmSimArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         sc.n(),
         period
     )?;
+    writeln!(out, "realtime: {}", rt.describe())?;
     out.flush()?;
     let rep = serve(
         &sock,

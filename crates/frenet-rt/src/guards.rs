@@ -255,7 +255,7 @@ impl GuardConfig {
             return Some((StopReason::PathError, None, e_d_norm, self.e_d_max));
         }
         if let Some(k) = k
-            && !(k <= self.k_max)
+            && (k.is_nan() || k > self.k_max)
         {
             return Some((StopReason::GainK, None, k, self.k_max));
         }

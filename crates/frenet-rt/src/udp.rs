@@ -242,18 +242,15 @@ impl Robot for UdpRobot {
 
     fn read(&mut self, state: &mut RobotState) -> bool {
         // Drain the socket: keep the newest valid packet.
-        loop {
-            match self.sock.recv(&mut self.rx) {
-                Ok(len) => match decode_state(&self.rx[..len], &mut self.scratch) {
-                    Ok(()) => {
-                        if !self.got || self.scratch.seq > state.seq {
-                            state.copy_from(&self.scratch);
-                        }
-                        self.got = true;
+        while let Ok(len) = self.sock.recv(&mut self.rx) {
+            match decode_state(&self.rx[..len], &mut self.scratch) {
+                Ok(()) => {
+                    if !self.got || self.scratch.seq > state.seq {
+                        state.copy_from(&self.scratch);
                     }
-                    Err(_) => self.refused += 1,
-                },
-                Err(_) => break,
+                    self.got = true;
+                }
+                Err(_) => self.refused += 1,
             }
         }
         self.got

@@ -189,7 +189,7 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     };
     guards.e_d_max = args.e_d_max;
     if let Some(r) = args.torque_rate {
-        if !(r > 0.0) {
+        if r.is_nan() || r <= 0.0 {
             bail!("--torque-rate: expected a positive number of N·m/s, found {r}");
         }
         guards.torque_rate.fill(r);
@@ -285,13 +285,12 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     let f = |s: f64| format!("{:.1}", s * 1e6);
     writeln!(
         out,
-        "frenet live {}: {} ({} ticks at {} Hz, {}{})",
+        "frenet live {}: {} ({} ticks at {} Hz, {}then the arm's hold)",
         sc.name(),
         o.trip,
         o.ticks,
         1.0 / period,
         if o.came_to_rest { "came to rest, " } else { "" },
-        "then the arm's hold"
     )?;
     writeln!(
         out,

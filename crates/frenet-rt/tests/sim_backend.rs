@@ -20,6 +20,9 @@ fn live(duration: f64, faults: SimFaults) -> LiveOutcome {
     let mut guards = GuardConfig::for_model(sc.model(), None);
     guards.missed_in_row = u32::MAX;
     guards.missed_in_window = u32::MAX;
+    // A stall of 0.1 s of this machine is not a fault of the backend.
+    guards.max_seq_gap = 100;
+    guards.stale_periods = 100;
     let set = LiveSettings {
         period: 1e-3,
         duration,

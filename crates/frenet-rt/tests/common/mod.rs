@@ -163,7 +163,7 @@ impl Robot for Faulty {
         let k = self.reads - 1;
         match self.fault {
             StateFault::Slow(p) if k >= self.at && !self.stop_started() => self.clock.spend(p * T),
-            StateFault::SlowEvery(e, p) if k % e == 0 && !self.stop_started() => {
+            StateFault::SlowEvery(e, p) if k.is_multiple_of(e) && !self.stop_started() => {
                 self.clock.spend(p * T)
             }
             _ => {}

@@ -65,7 +65,8 @@ pub fn write_all(
     lambda: f64,
     zoom_from: f64,
 ) -> Result<Vec<String>, PlotError> {
-    let mut written = Vec::new();
+    // Every figure is built first, then all are drawn in parallel (rayon).
+    let mut jobs: Vec<(String, Job)> = Vec::new();
     let first = runs[0].rec;
     let t = col(first, "t");
     let t_end = t.last().copied().unwrap_or(0.0);
@@ -94,14 +95,15 @@ pub fn write_all(
         style: LineStyle::Dotted,
         color: 6,
     });
-    Path3d {
-        title:
-            "Path in the base frame [m], equal scales, z up: desired vs performed (● start, ○ end)"
-                .into(),
-        series,
-    }
-    .write(dir, "path_3d")?;
-    written.push("path_3d".to_string());
+    jobs.push((
+        "path_3d".into(),
+        Job::Path(Path3d {
+            title:
+                "Path in the base frame [m], equal scales, z up: desired vs performed (● start, ○ end)"
+                    .into(),
+            series,
+        }),
+    ));
 
     // Fig. 7: e_d, full scale and zoomed after the transient, in mm (the errors are mm-sized).
     let e_d = |title: &str, x_range| Figure {
@@ -131,15 +133,18 @@ pub fn write_all(
             .collect(),
         x_range,
     };
-    e_d("Path following errors e_d [mm]", None).write(dir, "e_d")?;
-    written.push("e_d".into());
+    jobs.push((
+        "e_d".into(),
+        Job::Figure(e_d("Path following errors e_d [mm]", None)),
+    ));
     if t_end > zoom_from {
-        e_d(
-            &format!("Path following errors e_d [mm] after t = {zoom_from} s"),
-            Some((zoom_from, t_end)),
-        )
-        .write(dir, "e_d_zoom")?;
-        written.push("e_d_zoom".into());
+        jobs.push((
+            "e_d_zoom".into(),
+            Job::Figure(e_d(
+                &format!("Path following errors e_d [mm] after t = {zoom_from} s"),
+                Some((zoom_from, t_end)),
+            )),
+        ));
     }
 
     // Figs. 8–9: ė_q for large (1–4) and small (5–7) joints with ±2λ/K_d.
@@ -163,32 +168,35 @@ pub fn write_all(
             ),
             x_range,
         };
-        e_q_dot(
-            format!("Velocity profile following errors ė_q, {name} joints [rad/s]"),
-            None,
-        )
-        .write(dir, &format!("e_q_dot_{name}"))?;
-        written.push(format!("e_q_dot_{name}"));
+        jobs.push((
+            format!("e_q_dot_{name}"),
+            Job::Figure(e_q_dot(
+                format!("Velocity profile following errors ė_q, {name} joints [rad/s]"),
+                None,
+            )),
+        ));
         // After the initial spike, at the scale of the band (the paper's claim).
         if t_end > zoom_from {
-            e_q_dot(
-                format!(
-                    "Velocity profile following errors ė_q, {name} joints [rad/s], after t = {zoom_from} s"
-                ),
-                Some((zoom_from, t_end)),
-            )
-            .write(dir, &format!("e_q_dot_{name}_zoom"))?;
-            written.push(format!("e_q_dot_{name}_zoom"));
+            jobs.push((
+                format!("e_q_dot_{name}_zoom"),
+                Job::Figure(e_q_dot(
+                    format!(
+                        "Velocity profile following errors ė_q, {name} joints [rad/s], after t = {zoom_from} s"
+                    ),
+                    Some((zoom_from, t_end)),
+                )),
+            ));
         }
         // Figs. 10–11: torques.
-        Figure {
-            title: format!("Control torques u, {name} joints [N·m]"),
-            x_label: "t [s]".into(),
-            panels: joint_panels(runs, "u", "[N·m]", joints, None),
-            x_range: None,
-        }
-        .write(dir, &format!("u_{name}"))?;
-        written.push(format!("u_{name}"));
+        jobs.push((
+            format!("u_{name}"),
+            Job::Figure(Figure {
+                title: format!("Control torques u, {name} joints [N·m]"),
+                x_label: "t [s]".into(),
+                panels: joint_panels(runs, "u", "[N·m]", joints, None),
+                x_range: None,
+            }),
+        ));
     }
 
     // K(t) and ‖E‖ with λ, for the runs whose law has them (λ-tracking); left out otherwise.
@@ -222,14 +230,28 @@ pub fn write_all(
         .filter(|p| !p.series.is_empty())
         .collect();
     if !panels.is_empty() {
-        Figure {
-            title: "Adaptive gain K(t) and ‖E‖".into(),
-            x_label: "t [s]".into(),
-            panels,
-            x_range: None,
-        }
-        .write(dir, "gain")?;
-        written.push("gain".into());
+        jobs.push((
+            "gain".into(),
+            Job::Figure(Figure {
+                title: "Adaptive gain K(t) and ‖E‖".into(),
+                x_label: "t [s]".into(),
+                panels,
+                x_range: None,
+            }),
+        ));
     }
-    Ok(written)
+    use rayon::prelude::*;
+    jobs.par_iter()
+        .map(|(stem, job)| match job {
+            Job::Figure(f) => f.write(dir, stem),
+            Job::Path(p) => p.write(dir, stem),
+        })
+        .collect::<Result<Vec<()>, PlotError>>()?;
+    Ok(jobs.into_iter().map(|(stem, _)| stem).collect())
+}
+
+/// One figure to draw.
+enum Job {
+    Figure(Figure),
+    Path(Path3d),
 }

@@ -19,14 +19,25 @@ pub struct Column {
 /// samples outside [x0, x1] and non-finite ones are left out. Empty columns are skipped (the
 /// join of the next one spans the gap).
 pub fn columns(points: &[(f64, f64)], x0: f64, x1: f64, columns: usize) -> Vec<Column> {
-    let mut out: Vec<Column> = Vec::new();
+    columns_of(points.iter().copied(), x0, x1, columns)
+}
+
+/// [`columns`] of the points of an iterator (x sorted), e.g. `x.iter().zip(y)` of a series
+/// without collecting its pairs first.
+pub fn columns_of(
+    points: impl IntoIterator<Item = (f64, f64)>,
+    x0: f64,
+    x1: f64,
+    columns: usize,
+) -> Vec<Column> {
+    let mut out: Vec<Column> = Vec::with_capacity(columns);
     // Also refuses a NaN bound.
     if columns == 0 || x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
         return out;
     }
     let scale = columns as f64 / (x1 - x0);
     let mut last_y: Option<f64> = None;
-    for &(x, y) in points {
+    for (x, y) in points {
         if !((x0..=x1).contains(&x) && y.is_finite()) {
             continue;
         }

@@ -6,6 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::PlotError;
+use crate::envelope::{Column, columns_of};
 use crate::font::{FAMILY, ensure_registered};
 
 /// How a series is drawn. The paper: experiment solid, simulation dashed, desired dotted.
@@ -122,14 +123,16 @@ impl Figure {
         (1000, 60 + 260 * self.panels.len() as u32)
     }
 
-    /// Writes `<stem>.png` and `<stem>.svg` into `dir`.
+    /// Writes `<stem>.png` and `<stem>.svg` into `dir`. Each dense series is reduced to its
+    /// pixel columns once ([`Envelopes`]), for both drawings.
     pub fn write(&self, dir: &Path, stem: &str) -> Result<(), PlotError> {
+        let envelopes = Envelopes::new(self);
         crate::write_both::write_both(
             dir,
             stem,
             self.size(),
-            &|a| self.draw(a).map(|_| ()),
-            &|a| self.draw(a).map(|_| ()),
+            &|a| self.draw(a, &envelopes, false).map(|_| ()),
+            &|a| self.draw(a, &envelopes, true).map(|_| ()),
         )
     }
 
@@ -141,16 +144,19 @@ impl Figure {
         let mut buf = vec![0u8; (w * h * 3) as usize];
         let areas = {
             let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-            let areas = self.draw(&root)?;
+            let areas = self.draw(&root, &Envelopes::new(self), false)?;
             root.present().map_err(|e| e.to_string())?;
             areas
         };
         Ok((buf, areas))
     }
 
+    /// Draws the figure; `vector` for the SVG (dense series as polygons, not per-column bars).
     fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, Shift>,
+        envelopes: &Envelopes,
+        vector: bool,
     ) -> Result<Vec<PixelArea>, String> {
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let root = root
@@ -158,8 +164,11 @@ impl Figure {
             .map_err(|e| e.to_string())?;
         let areas = root.split_evenly((self.panels.len().max(1), 1));
         let mut plots = Vec::with_capacity(self.panels.len());
-        for (panel, area) in self.panels.iter().zip(areas.iter()) {
-            plots.push(self.draw_panel(panel, area).map_err(|e| e.to_string())?);
+        for (k, (panel, area)) in self.panels.iter().zip(areas.iter()).enumerate() {
+            plots.push(
+                self.draw_panel(panel, area, &envelopes.0[k], vector)
+                    .map_err(|e| e.to_string())?,
+            );
         }
         Ok(plots)
     }
@@ -183,6 +192,8 @@ impl Figure {
         &self,
         panel: &Panel,
         area: &DrawingArea<DB, Shift>,
+        envelopes: &[Envelope],
+        vector: bool,
     ) -> Result<PixelArea, DrawingAreaErrorKind<DB::ErrorType>> {
         let (x0, x1) = self.x_bounds();
         let (y0, y1) = panel.y_range.unwrap_or_else(|| {
@@ -232,15 +243,11 @@ impl Figure {
             (plot.0.end - plot.0.start).max(1) as usize,
             (plot.1.end - plot.1.start).max(1) as f64,
         );
-        for s in &panel.series {
+        for (s, envelope) in panel.series.iter().zip(envelopes) {
             let color = PALETTE[s.color % PALETTE.len()];
-            let points: Vec<(f64, f64)> =
-                s.x.iter()
-                    .zip(&s.y)
-                    .filter(|(x, y)| **x >= x0 && **x <= x1 && y.is_finite())
-                    .map(|(&x, &y)| (x, y))
-                    .collect();
-            let anno = if points.len() > width {
+            let visible = |(x, y): &(f64, f64)| *x >= x0 && *x <= x1 && y.is_finite();
+            let pairs = || s.x.iter().copied().zip(s.y.iter().copied());
+            let anno = if pairs().filter(visible).nth(width).is_some() {
                 // Denser than the pixels: one bar per pixel column (crate::envelope), at least
                 // 2 px tall, dashed styles by skipping columns; clipped to the plot.
                 let dx = (x1 - x0) / width as f64;
@@ -249,20 +256,49 @@ impl Figure {
                     .style
                     .dash()
                     .map_or((1, 0), |(d, g)| (d as usize, g as usize));
-                let bars: Vec<Rectangle<(f64, f64)>> =
-                    crate::envelope::columns(&points, x0, x1, width)
-                        .into_iter()
-                        .filter(|c| c.index % (dash + gap) < dash)
-                        .filter_map(|c| {
-                            let pad = (min_h - (c.hi - c.lo)).max(0.0) / 2.0;
-                            let (lo, hi) = ((c.lo - pad).max(y0), (c.hi + pad).min(y1));
-                            let xa = x0 + c.index as f64 * dx;
-                            (lo <= hi)
-                                .then(|| Rectangle::new([(xa, lo), (xa + dx, hi)], color.filled()))
+                let columns = envelope.get_or_init(|| (width, columns_of(pairs(), x0, x1, width)));
+                // Both drawings have the same layout; a different one is computed afresh.
+                let fresh;
+                let columns = if columns.0 == width {
+                    &columns.1
+                } else {
+                    fresh = columns_of(pairs(), x0, x1, width);
+                    &fresh
+                };
+                let bars: Vec<(usize, f64, f64, f64)> = columns
+                    .iter()
+                    .filter(|c| c.index % (dash + gap) < dash)
+                    .filter_map(|c| {
+                        let pad = (min_h - (c.hi - c.lo)).max(0.0) / 2.0;
+                        let (lo, hi) = ((c.lo - pad).max(y0), (c.hi + pad).min(y1));
+                        let xa = x0 + c.index as f64 * dx;
+                        (lo <= hi).then_some((c.index, xa, lo, hi))
+                    })
+                    .collect();
+                if vector {
+                    // SVG: each run of adjacent bars as one polygon, their union (adjacent
+                    // columns overlap through the join), instead of an element per column.
+                    let polygons: Vec<Polygon<(f64, f64)>> = bars
+                        .chunk_by(|a, b| b.0 == a.0 + 1)
+                        .map(|run| {
+                            let top = run
+                                .iter()
+                                .flat_map(|&(_, xa, _, hi)| [(xa, hi), (xa + dx, hi)]);
+                            let bottom = run
+                                .iter()
+                                .rev()
+                                .flat_map(|&(_, xa, lo, _)| [(xa + dx, lo), (xa, lo)]);
+                            Polygon::new(top.chain(bottom).collect::<Vec<_>>(), color.filled())
                         })
                         .collect();
-                chart.draw_series(bars)?
+                    chart.draw_series(polygons)?
+                } else {
+                    chart.draw_series(bars.into_iter().map(|(_, xa, lo, hi)| {
+                        Rectangle::new([(xa, lo), (xa + dx, hi)], color.filled())
+                    }))?
+                }
             } else {
+                let points: Vec<(f64, f64)> = pairs().filter(visible).collect();
                 let style = ShapeStyle::from(&color).stroke_width(2);
                 match s.style.dash() {
                     None => chart.draw_series(LineSeries::new(points, style))?,
@@ -306,6 +342,23 @@ impl Figure {
             .position(SeriesLabelPosition::UpperRight)
             .draw()?;
         Ok(plot)
+    }
+}
+
+/// A series' pixel columns (with the plot width they were computed for), once per figure.
+type Envelope = std::cell::OnceCell<(usize, Vec<Column>)>;
+
+/// Per panel, per series: its envelope, computed on first use.
+struct Envelopes(Vec<Vec<Envelope>>);
+
+impl Envelopes {
+    fn new(f: &Figure) -> Self {
+        Envelopes(
+            f.panels
+                .iter()
+                .map(|p| p.series.iter().map(|_| Envelope::new()).collect())
+                .collect(),
+        )
     }
 }
 

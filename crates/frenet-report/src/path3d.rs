@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use plotters::coord::CoordTranslate;
 use plotters::prelude::*;
 
 use crate::PlotError;
@@ -88,14 +89,7 @@ impl Path3d {
             .map_err(|e| e.to_string())?;
         for s in &self.series {
             let color = PALETTE[s.color % PALETTE.len()];
-            let step = (s.points.len() / 3000).max(1);
-            let pts: Vec<(f64, f64, f64)> = s
-                .points
-                .iter()
-                .step_by(step)
-                .filter(|p| p.iter().all(|v| v.is_finite()))
-                .map(|p| (p[0], p[2], p[1]))
-                .collect();
+            let pts = visible_points(&s.points, |p| chart.as_coord_spec().translate(p));
             let style = ShapeStyle::from(&color).stroke_width(2);
             let anno = match s.style.dash() {
                 None => chart.draw_series(LineSeries::new(pts, style)),
@@ -154,4 +148,30 @@ impl Path3d {
             .map_err(|e| e.to_string())?;
         Ok(())
     }
+}
+
+/// The finite points of a path in plotters' (x, z, y) order, thinned to what the image can
+/// show: a point is kept when its pixel is more than one pixel (in x or y) from the last kept
+/// one, and the last point always; so every dropped point lies within one pixel of a kept one,
+/// inside the 2 px stroke, and no excursion of the path is lost.
+pub fn visible_points(
+    points: &[[f64; 3]],
+    pixel: impl Fn(&(f64, f64, f64)) -> (i32, i32),
+) -> Vec<(f64, f64, f64)> {
+    let mut out: Vec<(f64, f64, f64)> = Vec::new();
+    let mut last_px: Option<(i32, i32)> = None;
+    let mut pending = None;
+    for p in points.iter().filter(|p| p.iter().all(|v| v.is_finite())) {
+        let q = (p[0], p[2], p[1]);
+        let px = pixel(&q);
+        if last_px.is_some_and(|l| (l.0 - px.0).abs() <= 1 && (l.1 - px.1).abs() <= 1) {
+            pending = Some(q);
+            continue;
+        }
+        out.push(q);
+        last_px = Some(px);
+        pending = None;
+    }
+    out.extend(pending);
+    out
 }

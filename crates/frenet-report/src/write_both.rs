@@ -29,9 +29,13 @@ pub fn write_both(
         message: e,
     };
     {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        draw(&root).map_err(|e| err(&png, e))?;
-        root.present().map_err(|e| err(&png, e.to_string()))?;
+        let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+        {
+            let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+            draw(&root).map_err(|e| err(&png, e))?;
+            root.present().map_err(|e| err(&png, e.to_string()))?;
+        }
+        encode_png(&png, size, &rgb).map_err(|e| err(&png, e))?;
     }
     {
         let root = SVGBackend::new(&svg, size).into_drawing_area();
@@ -39,4 +43,20 @@ pub fn write_both(
         root.present().map_err(|e| err(&svg, e.to_string()))?;
     }
     Ok(())
+}
+
+/// Writes RGB pixels as a PNG: the `Sub` filter on every row and fast deflate. On a figure
+/// (e_q_dot_large) png's adaptive choice per row took 2.5 ms for 301 kB, `Sub` 1.2 ms for
+/// 382 kB, `Up` and no filter 2-3 ms for 2 MB (best of 15, issue 17).
+fn encode_png(path: &Path, (w, h): (u32, u32), rgb: &[u8]) -> Result<(), String> {
+    let file = std::fs::File::create(path).map_err(|e| e.to_string())?;
+    let mut encoder = png::Encoder::new(std::io::BufWriter::new(file), w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    encoder.set_filter(png::FilterType::Sub);
+    encoder.set_adaptive_filter(png::AdaptiveFilterType::NonAdaptive);
+    let mut writer = encoder.write_header().map_err(|e| e.to_string())?;
+    writer.write_image_data(rgb).map_err(|e| e.to_string())?;
+    writer.finish().map_err(|e| e.to_string())
 }

@@ -1,4 +1,5 @@
-//! Named columns of f64: a recorded run, a robot log read from CSV, or their resampling.
+//! Named columns of f64: a recorded run, a robot log read from CSV, a run's Parquet time
+//! series, or their resampling.
 
 use std::path::Path;
 
@@ -73,6 +74,26 @@ impl Table {
                     );
                 }
                 cols[j].push(v);
+            }
+        }
+        Ok(Table { names, cols })
+    }
+
+    /// Reads a time series written as Parquet (`[output] format = "parquet"`): flat DOUBLE
+    /// columns, finite values. Errors name the file and the column.
+    pub fn read_parquet(file: &Path) -> anyhow::Result<Table> {
+        let (names, cols) = frenet_sim::parquet_columns::read_columns(file)?;
+        let shown = file.display();
+        for (j, n) in names.iter().enumerate() {
+            if names[..j].contains(n) {
+                bail!("{shown}: column '{n}' appears twice");
+            }
+            if let Some(i) = cols[j].iter().position(|v| !v.is_finite()) {
+                bail!(
+                    "{shown}: row {}, column '{n}': expected a finite number, found {}",
+                    i + 1,
+                    cols[j][i]
+                );
             }
         }
         Ok(Table { names, cols })

@@ -26,6 +26,7 @@ fn _frenet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<law::Tick>()?;
     m.add_class::<controller::Controller>()?;
     m.add_function(wrap_pyfunction!(scenario::run_raw, m)?)?;
+    m.add_function(wrap_pyfunction!(scenario::read_parquet_raw, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -316,3 +316,23 @@ pub fn run_raw<'py>(
         ))
     })
 }
+
+/// Reads a time series written as Parquet by `frenet run` (`[output] format = "parquet"`):
+/// (column names, a (rows, columns) array). Errors (ValueError) name the file and the column.
+#[pyfunction]
+pub fn read_parquet_raw<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+) -> PyResult<(Vec<String>, Bound<'py, PyArray2<f64>>)> {
+    guard(|| {
+        let (names, cols) = frenet_sim::parquet_columns::read_columns(&path)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let rows = cols.first().map_or(0, Vec::len);
+        let width = names.len();
+        // Column-major: each column is one contiguous run of the array (Fortran order).
+        use numpy::ndarray::ShapeBuilder;
+        let table = Array2::from_shape_vec((rows, width).f(), cols.concat())
+            .map_err(|e| PyValueError::new_err(format!("{}: columns of unequal length: {e}", path.display())))?;
+        Ok((names, numpy::IntoPyArray::into_pyarray(table, py)))
+    })
+}

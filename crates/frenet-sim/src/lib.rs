@@ -8,6 +8,7 @@ pub mod integrators;
 pub mod metrics;
 pub mod output;
 pub mod overrides;
+pub mod parquet_columns;
 pub mod preflight;
 pub mod recorder;
 pub mod reproduces;

@@ -293,6 +293,8 @@ pub struct OutputSection {
     pub every: Option<f64>,
     /// Write plots (default true).
     pub plots: Option<bool>,
+    /// File format of the time series: "csv" (default) or "parquet".
+    pub format: Option<String>,
 }
 
 /// An error in a scenario: the file, the field and what was expected.
@@ -373,6 +375,8 @@ pub struct Scenario {
     pub(crate) limits: Limits,
     pub(crate) every: f64,
     pub(crate) plots: bool,
+    /// `[output] format`: timeseries.csv or timeseries.parquet.
+    pub(crate) output_format: crate::output::TimeseriesFormat,
     /// The plant, as resolved.
     pub(crate) plant: PlantResolved,
     /// Sensor models (sampled control only).
@@ -619,6 +623,10 @@ impl Scenario {
     /// Whether `frenet run` draws figures.
     pub fn plots(&self) -> bool {
         self.plots
+    }
+    /// `[output] format`: timeseries.csv or timeseries.parquet.
+    pub fn output_format(&self) -> crate::output::TimeseriesFormat {
+        self.output_format
     }
     /// The plant, as resolved.
     pub fn plant(&self) -> &PlantResolved {
@@ -1401,6 +1409,15 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         ));
     }
     check_run_size(duration, control, integrator, every)?;
+    let output_format = match raw.output.format.as_deref() {
+        None => crate::output::TimeseriesFormat::Csv,
+        Some(name) => crate::output::TimeseriesFormat::parse(name).ok_or_else(|| {
+            f(
+                "output.format",
+                format!("expected \"csv\" or \"parquet\", found \"{name}\""),
+            )
+        })?,
+    };
     // [plant]
     let pl = &raw.plant;
     if pl.lock.is_some() && pl.urdf.is_none() {
@@ -1647,6 +1664,7 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         limits,
         every,
         plots: raw.output.plots.unwrap_or(true),
+        output_format,
         plant: PlantResolved {
             robot: plant_robot,
             mass_scale,

@@ -116,6 +116,10 @@ fn non_positive_gains_are_refused_with_their_index() {
         &refuse(&[("every = 0.001", "every = 0")]),
         &["output.every"],
     );
+    assert_names(
+        &refuse(&[("every = 0.001", "every = 0.001\nformat = \"hdf5\"")]),
+        &["output.format", "\"csv\" or \"parquet\"", "\"hdf5\""],
+    );
 }
 
 #[test]

@@ -168,7 +168,7 @@ fn remove_own_files(dir: &Path) -> Result<(), SweepError> {
             let entry = entry.map_err(io_err(&runs))?;
             let name = entry.file_name().to_string_lossy().into_owned();
             if is_run_dir_name(&name) {
-                for f in ["timeseries.csv", "summary.json"] {
+                for f in ["timeseries.csv", "timeseries.parquet", "summary.json"] {
                     let p = entry.path().join(f);
                     if p.exists() {
                         std::fs::remove_file(&p).map_err(io_err(&p))?;
@@ -332,9 +332,11 @@ fn run_one(
     if keep == Keep::All || (keep == Keep::Failed && !completed) {
         let run_dir = dir.join("runs").join(format!("run-{i:06}"));
         std::fs::create_dir_all(&run_dir).map_err(io_err(&run_dir))?;
-        let csv = run_dir.join("timeseries.csv");
-        let mut f = std::fs::File::create(&csv).map_err(io_err(&csv))?;
-        frenet_sim::output::write_timeseries_csv(&mut f, &result.recorder).map_err(io_err(&csv))?;
+        frenet_sim::output::write_timeseries(&run_dir, &result.recorder, scenario.output_format())
+            .map_err(|e| SweepError::Io {
+                file: e.file,
+                message: e.message,
+            })?;
         let json = run_dir.join("summary.json");
         let summary = frenet_sim::output::Summary::new(&scenario, &result);
         let text = serde_json::to_string_pretty(&summary).expect("summaries serialize");

@@ -18,8 +18,8 @@ use crate::table::Table;
 /// Arguments of `frenet compare`.
 #[derive(Debug, clap::Args)]
 pub struct CompareArgs {
-    /// The inputs, two or more: run directories (with timeseries.csv and summary.json) or
-    /// recorded log CSVs. The first is drawn solid (the paper's "experiment") and is the
+    /// The inputs, two or more: run directories (with timeseries.csv or .parquet, and
+    /// summary.json) or recorded log CSVs. The first is drawn solid (the paper's "experiment") and is the
     /// reference of the differences; the second dashed (the paper's "simulation"), the others
     /// in their own colours and dashes.
     #[arg(required = true, num_args = 2..)]
@@ -82,19 +82,26 @@ fn check_time<'t>(shown: &str, table: &'t Table) -> anyhow::Result<&'t [f64]> {
 }
 
 fn load_run_dir(dir: &Path) -> anyhow::Result<Input> {
+    // The time series in either format of `[output] format`.
     let csv = dir.join("timeseries.csv");
+    let parquet = dir.join("timeseries.parquet");
     let summary = dir.join("summary.json");
-    if !csv.is_file() || !summary.is_file() {
+    let series = [&csv, &parquet].into_iter().find(|f| f.is_file());
+    let Some(series) = series.filter(|_| summary.is_file()) else {
         bail!(
-            "{}: not a run directory (expected timeseries.csv and summary.json in it)",
+            "{}: not a run directory (expected timeseries.csv or timeseries.parquet, and summary.json in it)",
             dir.display()
         );
-    }
-    let table = Table::read_csv(&csv)?;
-    let shown = csv.display().to_string();
+    };
+    let table = if series == &csv {
+        Table::read_csv(&csv)?
+    } else {
+        Table::read_parquet(&parquet)?
+    };
+    let shown = series.display().to_string();
     check_time(&shown, &table)?;
     if table.joints() == 0 {
-        bail!("{shown}: no joint columns q1, q2, … (not a timeseries.csv written by frenet run)");
+        bail!("{shown}: no joint columns q1, q2, … (not a time series written by frenet run)");
     }
     let text = std::fs::read_to_string(&summary)
         .with_context(|| format!("cannot read {}", summary.display()))?;

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use frenet_report::LineStyle;
-use frenet_sim::output::{Summary, write_timeseries_csv};
+use frenet_sim::output::{Summary, write_timeseries};
 use frenet_sim::{Override, RunResult, Scenario, simulate};
 
 use crate::figures::{self, RunSeries};
@@ -138,18 +138,14 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     })
 }
 
-/// Writes timeseries.csv, summary.json and the figures into `dir`.
+/// Writes the time series (timeseries.csv or .parquet), summary.json and the figures into `dir`.
 pub fn write_results(
     dir: &Path,
     scenario: &Scenario,
     result: &RunResult,
     plots: bool,
 ) -> anyhow::Result<()> {
-    let csv = dir.join("timeseries.csv");
-    let mut f =
-        std::fs::File::create(&csv).with_context(|| format!("cannot create {}", csv.display()))?;
-    write_timeseries_csv(&mut f, &result.recorder)
-        .with_context(|| format!("cannot write {}", csv.display()))?;
+    write_timeseries(dir, &result.recorder, scenario.output_format())?;
     let summary = dir.join("summary.json");
     let text = serde_json::to_string_pretty(&Summary::new(scenario, result))
         .context("cannot serialize the summary")?;

@@ -16,14 +16,15 @@ CLI's message. See docs/python.md.
 from __future__ import annotations
 
 import json
+import pathlib
 from dataclasses import dataclass
 from typing import Dict
 
 import numpy as np
 
-from ._frenet import Controller, Model, Path, Scenario, Tick, __version__, run_raw
+from ._frenet import Controller, Model, Path, Scenario, Tick, __version__, read_parquet_raw, run_raw
 
-__all__ = ["Model", "Path", "Scenario", "Controller", "Tick", "Termination", "RunResult", "run", "__version__"]
+__all__ = ["Model", "Path", "Scenario", "Controller", "Tick", "Termination", "RunResult", "run", "read_timeseries", "__version__"]
 
 
 @dataclass(frozen=True)
@@ -96,3 +97,23 @@ def run(scenario: Scenario, law=None, needs=()) -> RunResult:
         # The scenario's own law did not run: say what did.
         summary["scenario"]["dynamic"] = {"type": "python", "law": repr(law), "needs": list(needs)}
     return RunResult(names, table, summary, Termination(kind, time, detail, text))
+
+
+def read_timeseries(path) -> Dict[str, np.ndarray]:
+    """The columns of a time series written by `frenet run`: timeseries.csv or
+    timeseries.parquet (`[output] format`), or a run directory holding one. Column name ->
+    1-D float64 array, equal bit for bit to what the run recorded (and to `frenet.run`'s)."""
+    p = pathlib.Path(path)
+    if p.is_dir():
+        found = [p / f for f in ("timeseries.csv", "timeseries.parquet") if (p / f).is_file()]
+        if not found:
+            raise ValueError(f"{p}: not a run directory (expected timeseries.csv or timeseries.parquet in it)")
+        p = found[0]
+    if p.suffix == ".parquet":
+        names, table = read_parquet_raw(str(p))
+    else:
+        with open(p) as f:
+            names = f.readline().rstrip("\n").split(",")
+        # NumPy parses with correct rounding: the shortest round-trip text gives the same double.
+        table = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2)
+    return {name: table[:, j] for j, name in enumerate(names)}

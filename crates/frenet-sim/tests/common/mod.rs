@@ -15,6 +15,7 @@ pub fn scenario(edit: &[(&str, &str)]) -> Scenario {
 }
 
 /// A recorded column by name.
+#[allow(dead_code)] // not every test file uses it
 pub fn column(r: &RunResult, name: &str) -> Vec<f64> {
     r.recorder.column(r.recorder.index(name).unwrap()).collect()
 }

@@ -1,0 +1,149 @@
+//! What is written is what was recorded: timeseries.csv read back with Rust's own float parser,
+//! and timeseries.parquet read back, give the recorder's values bit for bit, for a real run (2 s
+//! of the paper case) and for the awkward doubles (signed zeros, subnormals, the extremes, NaN
+//! and ±inf).
+
+mod common;
+
+use frenet_sim::output::{TimeseriesFormat, write_timeseries, write_timeseries_csv};
+use frenet_sim::parquet_columns::read_columns;
+use frenet_sim::recorder::Recorder;
+use frenet_sim::simulate;
+
+/// Parses CSV text written by `write_timeseries_csv`: the header and the values row-major.
+fn parse(text: &str) -> (Vec<String>, Vec<f64>) {
+    let mut lines = text.lines();
+    let names = lines.next().unwrap().split(',').map(String::from).collect();
+    let values = lines
+        .flat_map(|l| l.split(','))
+        .map(|f| {
+            f.parse::<f64>()
+                .unwrap_or_else(|_| panic!("not a number: {f}"))
+        })
+        .collect();
+    (names, values)
+}
+
+fn assert_bits_equal(read: &[f64], recorded: &[f64]) {
+    assert_eq!(read.len(), recorded.len());
+    for (k, (a, b)) in read.iter().zip(recorded).enumerate() {
+        assert_eq!(
+            a.to_bits(),
+            b.to_bits(),
+            "value {k}: read {a:e}, recorded {b:e}"
+        );
+    }
+}
+
+#[test]
+fn a_run_reads_back_bit_for_bit() {
+    let s = common::scenario(&[("duration = 30.0", "duration = 2.0")]);
+    let r = simulate(&s, true, &mut |_| {});
+    let mut csv = Vec::new();
+    write_timeseries_csv(&mut csv, &r.recorder).unwrap();
+    let (names, values) = parse(std::str::from_utf8(&csv).unwrap());
+    assert_eq!(names, r.recorder.names());
+    assert_eq!(values.len(), 2001 * r.recorder.width);
+    assert_bits_equal(&values, &r.recorder.data);
+}
+
+#[test]
+fn awkward_doubles_read_back_bit_for_bit() {
+    let awkward = [
+        0.0,
+        -0.0,
+        1.0,
+        -30.0,
+        0.1,
+        1.0 / 3.0,
+        1e-7,
+        1.5e16,
+        123456789012345680.0,
+        f64::MIN_POSITIVE,
+        f64::MIN_POSITIVE / 3.0, // subnormal
+        5e-324,
+        f64::MAX,
+        f64::MIN,
+        f64::EPSILON,
+        std::f64::consts::PI,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    let mut rec = Recorder::new(1, &[], 2, true);
+    // Rows of the recorder's width, cycling through the awkward values.
+    let cells = rec.width * awkward.len();
+    rec.data = (0..cells).map(|k| awkward[k % awkward.len()]).collect();
+    let mut csv = Vec::new();
+    write_timeseries_csv(&mut csv, &rec).unwrap();
+    let text = std::str::from_utf8(&csv).unwrap();
+    let (_, values) = parse(text);
+    assert_bits_equal(&values, &rec.data);
+    // Integral values without a trailing ".0", the non-finite ones as Rust prints them.
+    let first = text.lines().nth(1).unwrap();
+    assert!(first.starts_with("0,-0,1,-30,0.1,"), "{first}");
+    // NaN has many bit patterns: the canonical one reads back as itself, as NaN.
+    rec.data = vec![f64::NAN; rec.width];
+    let mut csv = Vec::new();
+    write_timeseries_csv(&mut csv, &rec).unwrap();
+    let (_, values) = parse(std::str::from_utf8(&csv).unwrap());
+    assert!(values.iter().all(|v| v.is_nan()));
+}
+
+/// Writes `rec` as Parquet into a scratch directory and reads it back, row-major.
+fn parquet_round_trip(rec: &Recorder, tag: &str) -> (Vec<String>, Vec<f64>) {
+    let dir = std::env::temp_dir().join(format!("frenet-ts-{tag}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = write_timeseries(&dir, rec, TimeseriesFormat::Parquet).unwrap();
+    assert_eq!(path, dir.join("timeseries.parquet"));
+    let (names, cols) = read_columns(&path).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let rows = cols.first().map_or(0, Vec::len);
+    assert!(cols.iter().all(|c| c.len() == rows));
+    let values = (0..rows)
+        .flat_map(|i| cols.iter().map(move |c| c[i]))
+        .collect();
+    (names, values)
+}
+
+#[test]
+fn parquet_reads_back_bit_for_bit() {
+    let s = common::scenario(&[("duration = 30.0", "duration = 2.0")]);
+    let r = simulate(&s, true, &mut |_| {});
+    let (names, values) = parquet_round_trip(&r.recorder, "run");
+    assert_eq!(names, r.recorder.names());
+    assert_bits_equal(&values, &r.recorder.data);
+    // Every bit pattern, NaN payloads included: Parquet stores the IEEE bits.
+    let mut rec = Recorder::new(1, &[], 2, true);
+    let patterns = [
+        0.0,
+        -0.0,
+        f64::MIN_POSITIVE / 3.0,
+        f64::MAX,
+        f64::NEG_INFINITY,
+        f64::NAN,
+        f64::from_bits(0x7ff8_0000_dead_beef),
+        -f64::NAN,
+    ];
+    let cells = rec.width * patterns.len();
+    rec.data = (0..cells).map(|k| patterns[k % patterns.len()]).collect();
+    let (_, values) = parquet_round_trip(&rec, "bits");
+    assert_bits_equal(&values, &rec.data);
+}
+
+#[test]
+fn a_parquet_file_of_other_columns_is_refused_by_name() {
+    let dir = std::env::temp_dir().join(format!("frenet-ts-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("not-a-timeseries.parquet");
+    std::fs::write(&path, b"PAR1 this is not parquet").unwrap();
+    let e = read_columns(&path).unwrap_err().to_string();
+    assert!(e.starts_with(&path.display().to_string()), "{e}");
+    let e = read_columns(&dir.join("missing.parquet"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("missing.parquet") && e.contains("cannot open"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

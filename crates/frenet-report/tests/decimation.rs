@@ -138,7 +138,7 @@ fn a_one_sample_spike_is_drawn_at_its_height() {
         (rgb[k], rgb[k + 1], rgb[k + 2]) == (c.0, c.1, c.2)
     };
     // The y range is [−0.5, 1] padded by 5 %: the +1 spike reaches within 5 % + 1 px of the
-    // top, the −0.5 one as near the bottom; the noise band sits at 1/3 of the height.
+    // top, the −0.5 one as near the bottom; the noise band (y ≈ 0) sits 65 % down.
     let height = (yr.end - yr.start) as f64;
     let rows_with_trace = |from: f64, to: f64| {
         let (a, b) = (
@@ -149,12 +149,14 @@ fn a_one_sample_spike_is_drawn_at_its_height() {
     };
     assert!(rows_with_trace(0.0, 0.06), "the +1 spike is drawn");
     assert!(rows_with_trace(0.94, 1.0), "the −0.5 spike is drawn");
-    assert!(rows_with_trace(0.30, 0.40), "the noise band is drawn");
-    // Nothing invented: between the noise band and the top, only the +1 spike's bar.
+    assert!(rows_with_trace(0.62, 0.68), "the noise band is drawn");
+    // Nothing invented: between the noise band and the top, only the +1 spike's bar (left of
+    // the legend box in the upper right).
     assert!(trace_only_near_the_spike(&trace, xr, yr));
 }
 
-/// Rows 10–25 % from the top hold trace pixels only in the +1 spike's column (its bar).
+/// Rows 10–55 % from the top hold trace pixels only in the +1 spike's column (its bar), in
+/// the left 70 % of the plot (the legend's sample line is to the right).
 fn trace_only_near_the_spike(
     trace: &dyn Fn(i32, i32) -> bool,
     xr: &std::ops::Range<i32>,
@@ -163,12 +165,17 @@ fn trace_only_near_the_spike(
     let height = (yr.end - yr.start) as f64;
     let (a, b) = (
         yr.start + (0.10 * height) as i32,
-        yr.start + (0.25 * height) as i32,
+        yr.start + (0.55 * height) as i32,
     );
     let width = (xr.end - xr.start) as f64;
     let spike = xr.start + (12.345 / 30.0 * width) as i32;
-    (a..b).all(|py| {
-        xr.clone()
-            .all(|px| !trace(px, py) || (px - spike).abs() <= 2)
-    })
+    let left = xr.start..xr.start + (0.7 * width) as i32;
+    let drawn = (a..b)
+        .filter(|&py| left.clone().any(|px| trace(px, py)))
+        .count();
+    drawn > 0
+        && (a..b).all(|py| {
+            left.clone()
+                .all(|px| !trace(px, py) || (px - spike).abs() <= 2)
+        })
 }

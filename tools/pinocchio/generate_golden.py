@@ -2,7 +2,7 @@
 """Golden data for frenet-robot from Pinocchio (an independent rigid-body dynamics library).
 
 Loads the project's own models with Pinocchio and writes, for seeded random (q, v, a, tau):
-p (frame origin in the base frame), J (6 x n frame Jacobian, LOCAL_WORLD_ALIGNED), M (CRBA,
+p (frame origin in the base frame), rot (its rotation base_from_frame, 3 x 3 rows), J (6 x n frame Jacobian, LOCAL_WORLD_ALIGNED), M (CRBA,
 both triangles), C (computeCoriolisMatrix), g (computeGeneralizedGravity), rnea(q, v, a) and
 aba(q, v, tau). The Rust tests read only the JSON files this script writes.
 
@@ -66,6 +66,7 @@ def random_cases(model: pin.Model, fid: int, count: int, seed: int) -> list:
         pin.forwardKinematics(model, data, q)
         pin.updateFramePlacements(model, data)
         p = data.oMf[fid].translation.copy()
+        rot = data.oMf[fid].rotation.copy()
         jac = pin.computeFrameJacobian(model, data, q, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).copy()
         m = pin.crba(model, data, q).copy()
         m = np.triu(m) + np.triu(m, 1).T
@@ -80,6 +81,7 @@ def random_cases(model: pin.Model, fid: int, count: int, seed: int) -> list:
                 "a": vec(a),
                 "tau": vec(tau),
                 "p": vec(p),
+                "rot": rows(rot),
                 "jac": rows(jac),
                 "m": rows(m),
                 "c": rows(c),

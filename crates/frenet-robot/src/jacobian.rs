@@ -3,8 +3,8 @@
 
 use crate::data::Data;
 use crate::fixed::with_known_len;
-use crate::kinematics::{frame_position, placements_n};
-use crate::math::Vec3;
+use crate::kinematics::{frame_position, frame_rotation, placements_n};
+use crate::math::{Mat3, Vec3};
 use crate::model::{FrameId, Model};
 
 /// Fills `data.jac` (6×n) with the Jacobian of `frame`, after
@@ -52,4 +52,17 @@ pub fn position_and_jacobian(model: &Model, data: &mut Data, q: &[f64], frame: F
     let p = frame_position(model, data, frame);
     fill_columns(model, data, frame, &p);
     p
+}
+
+/// [`position_and_jacobian`] with the frame's rotation: returns (p, R) with p = k(q), eq. (5)
+/// [m], and R(q) the rotation of `base_from_frame` (tool axes in base coordinates), from the
+/// same placements (one 3×3 product more). J_ω = rows 3..6 of `data.jac`, ω = J_ω q̇ in base axes.
+pub fn pose_and_jacobian(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    frame: FrameId,
+) -> (Vec3, Mat3) {
+    let p = position_and_jacobian(model, data, q, frame);
+    (p, frame_rotation(model, data, frame))
 }

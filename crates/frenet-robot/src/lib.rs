@@ -12,7 +12,7 @@
 //! | function | file | result |
 //! |---|---|---|
 //! | [`forward_kinematics`], [`frame_placement`] | `kinematics.rs` | body placements |
-//! | [`frame_jacobian`], [`position_and_jacobian`] | `jacobian.rs` | `data.jac` (6×n) |
+//! | [`frame_jacobian`], [`position_and_jacobian`], [`pose_and_jacobian`] | `jacobian.rs` | `data.jac` (6×n), p, R |
 //! | [`rnea`], [`nonlinear_effects`], [`gravity`] | `rnea.rs` | `data.tau`, `data.nle`, `data.g` |
 //! | [`crba`] | `crba.rs` | `data.m` (both triangles) |
 //! | [`mass_matrix_and_bias`] | `mass_bias.rs` | `data.m` and `data.nle` in one pass |
@@ -56,7 +56,7 @@ pub use data::Data;
 pub use energy::{kinetic_energy, potential_energy};
 pub use error::{NotPositiveDefinite, RobotError};
 pub use forward_dynamics::forward_dynamics_crba;
-pub use jacobian::{frame_jacobian, position_and_jacobian};
+pub use jacobian::{frame_jacobian, pose_and_jacobian, position_and_jacobian};
 pub use jacobian_dot::jacobian_time_derivative;
 pub use kinematics::{forward_kinematics, frame_placement, frame_position, frame_rotation};
 pub use mass_bias::mass_matrix_and_bias;

@@ -7,7 +7,8 @@ use frenet_robot::testing::{SplitMix64, random_chain};
 use frenet_robot::{
     Data, Model, Vec3, aba, coriolis_matrix, crba, forward_dynamics, forward_dynamics_crba,
     forward_kinematics, frame_jacobian, frame_position, frame_rotation, gravity, kinetic_energy,
-    mass_matrix_and_bias, nonlinear_effects, position_and_jacobian, potential_energy, rnea,
+    mass_matrix_and_bias, nonlinear_effects, pose_and_jacobian, position_and_jacobian,
+    potential_energy, rnea,
 };
 use nalgebra::{DMatrix, DVector};
 
@@ -324,7 +325,7 @@ fn vee_of_rotation_difference(
 }
 
 #[test]
-fn jacobian_equals_central_differences_of_fk() {
+fn jacobian_and_rotation_equal_central_differences_of_fk() {
     let h = 1e-6;
     for c in cases() {
         let n = c.model.nq();
@@ -336,11 +337,16 @@ fn jacobian_equals_central_differences_of_fk() {
                 .unwrap(),
         ];
         for &frame in &frames {
-            let p = position_and_jacobian(&c.model, &mut d, &c.q, frame);
+            // The per-tick path: p, R(q) and J = [J_v; J_ω] in one pass.
+            let (p, r) = pose_and_jacobian(&c.model, &mut d, &c.q, frame);
             let jac = d.jac.clone();
+            assert_eq!(position_and_jacobian(&c.model, &mut d, &c.q, frame), p);
+            assert!((&d.jac - &jac).amax() == 0.0);
+            assert!((r.transpose() * r - nalgebra::Matrix3::identity()).amax() < 1e-14);
+            assert!((r.determinant() - 1.0).abs() < 1e-14);
             forward_kinematics(&c.model, &mut d, &c.q);
             assert!((frame_position(&c.model, &d, frame) - p).norm() < 1e-15);
-            let r = frame_rotation(&c.model, &d, frame);
+            assert_eq!(frame_rotation(&c.model, &d, frame), r);
             frame_jacobian(&c.model, &mut d, frame);
             assert!(
                 (&d.jac - &jac).amax() < 1e-14,

@@ -8,7 +8,7 @@ use std::collections::BTreeMap;
 
 use frenet_robot::testing::{gripper_arm_urdf, random_chain, random_chain_urdf};
 use frenet_robot::{
-    Model, UrdfOptions, aba, coriolis_matrix, crba, forward_dynamics, gravity,
+    Model, UrdfOptions, aba, coriolis_matrix, crba, forward_dynamics, gravity, pose_and_jacobian,
     position_and_jacobian, rnea,
 };
 use serde_json::Value;
@@ -61,8 +61,16 @@ fn check(model: &Model, frame: &str, nq: usize, cases: &Value) -> MaxDiff {
             vec_of(&c["a"]),
             vec_of(&c["tau"]),
         );
-        let p = position_and_jacobian(model, &mut d, &q, frame);
+        let (p, rot) = pose_and_jacobian(model, &mut d, &q, frame);
+        let p_only = position_and_jacobian(model, &mut d, &q, frame);
+        assert_eq!(p, p_only, "case {k}: the two fast paths disagree on p");
         let pp = vec_of(&c["p"]);
+        let rp = rows_of(&c["rot"]);
+        for r in 0..3 {
+            for j in 0..3 {
+                close(rot[(r, j)], rp[r][j], "R", &|| format!("[{r}][{j}]"), k);
+            }
+        }
         let jac = rows_of(&c["jac"]);
         for r in 0..3 {
             close(p[r], pp[r], "p", &|| format!("[{r}]"), k);

@@ -240,6 +240,41 @@ pub fn write_all(
             }),
         ));
     }
+    // The tool's orientation relative to the path frame (docs/orientation.md), in degrees.
+    let deg_panel = |name: &str, title: &str| {
+        let mut p = one(name, title, "[°]");
+        for s in &mut p.series {
+            s.y.iter_mut().for_each(|v| *v = v.to_degrees());
+        }
+        p
+    };
+    let panels: Vec<Panel> = [
+        deg_panel(
+            "orient_drift",
+            "∠(R_rel(0)ᵀR_rel), R_rel = SᵀR: the tool's turn relative to the SF frame",
+        ),
+        deg_panel("e_o1", "e_o1 (about T), e_o = log(R_rel R_0ᵀ)"),
+        deg_panel("e_o2", "e_o2 (about N)"),
+        deg_panel("e_o3", "e_o3 (about B)"),
+        deg_panel(
+            "axis_angle",
+            "∠(R_rel t, b): the tool axis against its goal",
+        ),
+    ]
+    .into_iter()
+    .filter(|p| !p.series.is_empty())
+    .collect();
+    if !panels.is_empty() {
+        jobs.push((
+            "orientation".into(),
+            Job::Figure(Figure {
+                title: "Tool orientation relative to the Serret–Frenet frame [°]".into(),
+                x_label: "t [s]".into(),
+                panels,
+                x_range: None,
+            }),
+        ));
+    }
     use rayon::prelude::*;
     jobs.par_iter()
         .map(|(stem, job)| match job {

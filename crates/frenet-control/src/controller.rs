@@ -18,7 +18,7 @@
 use frenet_math::frame::Frame;
 use nalgebra::DMatrix;
 
-use crate::math::{Mat3xN, Vec3, VecN};
+use crate::math::{Mat3, Mat3xN, Vec3, VecN};
 use crate::projection::Projection;
 
 /// The model quantities a law needs at each tick, computed by the caller on the controller's
@@ -80,6 +80,10 @@ pub struct ControlInput<'a> {
     pub p: &'a Vec3,
     /// J_v(q), 3×n, eq. (7).
     pub j_v: &'a Mat3xN,
+    /// R(q): the tool frame's axes in base coordinates (docs/orientation.md).
+    pub r: &'a Mat3,
+    /// J_ω(q), 3×n: ω = J_ω q̇ in base axes (rows 3..6 of the frame Jacobian, eq. 6).
+    pub j_w: &'a Mat3xN,
     /// The model terms of [`Controller::needs`].
     pub model: ModelTerms<'a>,
     /// The path's rates, when [`Needs::path_rates`].
@@ -252,6 +256,17 @@ pub trait Controller: Send + std::fmt::Debug {
 
     /// The names of its own states (their number is the length).
     fn state_names(&self) -> Vec<String>;
+
+    /// The orientation goal of its kinematic stage, if it has one (docs/orientation.md).
+    fn orientation_goal(&self) -> Option<&crate::orientation::OrientationGoal> {
+        None
+    }
+
+    /// Tells the law the tool's orientation relative to the path frame at the start,
+    /// R̃(0) = S(s₀)ᵀR(q₀), for a goal whose R_0 is "the initial one". Default: nothing.
+    fn set_initial_relative_orientation(&mut self, r_rel: &Mat3) {
+        let _ = r_rel;
+    }
 
     /// The states at t = 0 into `states`.
     fn initial_states(&self, states: &mut [f64]);

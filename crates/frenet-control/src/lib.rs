@@ -5,6 +5,7 @@
 //! * [`path_coords`]: d = Sᵀ(p − r), L = SᵀJ_v, F = −(ṡ,0,0)ᵀ − ṡ·W·d (eqs. 9–13).
 //! * [`kinematic`]: q̇_ref = L#(ḋ_d − K_k e_d − F) (eq. 14), with optional damping and null-space term.
 //! * [`lambda_tracking`]: u = −K·E, E = K_d ė_q + K_p e_q, K̇ = (‖E‖ − λ)‖E‖ outside the dead zone (eqs. 16–18).
+//! * [`orientation`]: the tool's orientation relative to the SF frame, its error and the stacked task (docs/orientation.md).
 //! * [`stage`]: the kinematic stage every cascade law shares (eqs. 9–14, 16).
 //! * [`projection`]: the paper's non-orthogonal projection of P onto the path, or the orthogonal one (closest point, Newton).
 //! * [`controller`]: the [`Controller`] interface every law implements.
@@ -16,6 +17,7 @@ pub mod computed_torque;
 pub mod controller;
 pub mod kinematic;
 pub mod lambda_tracking;
+pub mod orientation;
 pub mod path_coords;
 pub mod pd_gravity;
 pub mod pid;
@@ -32,6 +34,7 @@ pub use controller::{
 pub use frenet_math::frame::Frame;
 pub use kinematic::{Damping, KinematicController, NullSpace};
 pub use lambda_tracking::LambdaTracking;
+pub use orientation::{OrientationGoal, OrientationTask, SfAxis};
 pub use path_coords::PathCoords;
 pub use pd_gravity::PdGravity;
 pub use pid::Pid;

@@ -54,6 +54,14 @@ impl Controller for PdGravity {
         self.kinematic.projection
     }
 
+    fn orientation_goal(&self) -> Option<&crate::OrientationGoal> {
+        self.kinematic.orientation.as_ref().map(|t| &t.goal)
+    }
+
+    fn set_initial_relative_orientation(&mut self, r_rel: &crate::math::Mat3) {
+        self.kinematic.set_initial_relative_orientation(r_rel);
+    }
+
     fn name(&self) -> &str {
         "pd-gravity"
     }

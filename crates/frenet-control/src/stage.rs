@@ -5,6 +5,7 @@
 use crate::controller::{ControlInput, ControlOutput, PathRates, Status};
 use crate::kinematic::{KinematicController, KinematicReport};
 use crate::math::{Mat3, Mat3xN, Vec3, VecN};
+use crate::orientation::{OrientationCoords, OrientationTask, stacked_q_dot_ref_into};
 use crate::path_coords::PathCoords;
 use crate::projection::Projection;
 
@@ -46,6 +47,10 @@ pub struct KinematicStage {
     /// Where the caller projects P onto the path (the non-orthogonal one by default); the
     /// caller computes the frame at that s, the stage uses it for the frame's rate in q̈_ref.
     pub projection: Projection,
+    /// The orientation task stacked under the position (docs/orientation.md), off by default.
+    pub orientation: Option<OrientationTask>,
+    /// e, L_o, F_o of the last update when `orientation` is on (eqs. 20–26).
+    pub orient: OrientationCoords,
     /// φ of the last update: ṡ = φ·ṡ_d.
     pub s_dot_factor: f64,
     /// d, L, F of the last update (eqs. 9–13).
@@ -68,6 +73,8 @@ impl KinematicStage {
             d_dot_d,
             path_speed: PathSpeedLaw::Profile,
             projection: Projection::NonOrthogonal,
+            orientation: None,
+            orient: OrientationCoords::new(n),
             s_dot_factor: 1.0,
             coords: PathCoords::new(n),
             report: KinematicReport {
@@ -90,6 +97,12 @@ impl KinematicStage {
     /// With a path-speed law other than the profile.
     pub fn with_path_speed(mut self, law: PathSpeedLaw) -> Self {
         self.path_speed = law;
+        self
+    }
+
+    /// With an orientation task stacked under the position task (eq. 27).
+    pub fn with_orientation(mut self, task: OrientationTask) -> Self {
+        self.orientation = Some(task);
         self
     }
 
@@ -117,14 +130,31 @@ impl KinematicStage {
             }
         };
         self.coords.update(input.frame, s_dot, input.p, input.j_v);
-        self.report = self.law.q_dot_ref_into(
-            &self.coords,
-            &self.d_d,
-            &self.d_dot_d,
-            input.q,
-            &mut self.q_dot_ref,
-            &mut self.scratch,
-        );
+        self.report = match &self.orientation {
+            None => self.law.q_dot_ref_into(
+                &self.coords,
+                &self.d_d,
+                &self.d_dot_d,
+                input.q,
+                &mut self.q_dot_ref,
+                &mut self.scratch,
+            ),
+            Some(task) => {
+                self.orient
+                    .update(&task.goal, input.frame, s_dot, input.r, input.j_w);
+                stacked_q_dot_ref_into(
+                    &self.law,
+                    task.k_o,
+                    &self.coords,
+                    &self.orient,
+                    &self.d_d,
+                    &self.d_dot_d,
+                    input.q,
+                    &mut self.q_dot_ref,
+                    &mut self.scratch,
+                )
+            }
+        };
         let e_q_dot = self.e_q_dot.as_mut_slice().iter_mut();
         for ((e, &qd), &qr) in e_q_dot.zip(input.q_dot).zip(self.q_dot_ref.as_slice()) {
             *e = qd - qr;
@@ -140,6 +170,7 @@ impl KinematicStage {
     /// w = A⁻¹v, ẇ = A⁻¹(v̇ − Ȧ w); q̈_ref = L̇ᵀ w + Lᵀ ẇ. Returns false where A is singular.
     /// Under the orthogonal projection the frame moves at σ = ⟨T, J_v q̇⟩/(1 − κ d₂) instead of
     /// ṡ_d: ḋ = L q̇ − σ(e₁ + W d), Ḟ = −s̈_d(e₁ + W d) − ṡ_d(σ W′ d + W ḋ), L̇ = −σ W L + Sᵀ J̇_v.
+    /// Position task only: with an orientation task it returns false (refused by the scenario).
     /// Allocation-free.
     pub fn q_ddot_ref_into(
         &self,
@@ -149,6 +180,10 @@ impl KinematicStage {
         l_dot: &mut Mat3xN,
         q_ddot_ref: &mut VecN,
     ) -> bool {
+        if self.orientation.is_some() {
+            q_ddot_ref.fill(0.0);
+            return false;
+        }
         let f = input.frame;
         let (l, d, big_f) = (&self.coords.l, &self.coords.d, &self.coords.f);
         let s_dot = input.s_dot_d;
@@ -199,6 +234,11 @@ impl KinematicStage {
         q_ddot_ref.gemv_tr(1.0, l_dot, &w, 0.0);
         q_ddot_ref.gemv_tr(1.0, l, &w_dot, 1.0);
         true
+    }
+
+    /// Sets R_0 of a full orientation goal given as "the initial relative orientation".
+    pub fn set_initial_relative_orientation(&mut self, r_rel: &Mat3) {
+        self.orient.r_0_initial = Some(*r_rel);
     }
 
     /// Advances e_q = ∫ė_q dt over `dt` (states[..n]): with the end-of-step velocity when it is

@@ -12,7 +12,7 @@
 
 use std::sync::Arc;
 
-use frenet_control::math::{Mat3xN, Vec3, VecN};
+use frenet_control::math::{Mat3, Mat3xN, Vec3, VecN};
 use frenet_control::{
     ControlInput, ControlOutput, Controller, FeedbackKind, ModelTerms, Needs, PathRates,
     Projection, ProjectionFailure, VelocityFeedback,
@@ -115,7 +115,13 @@ pub struct ClosedLoop {
     pub projection_failure: Option<ProjectionFailure>,
     /// p of the last controller evaluation [m].
     pub p: Vec3,
+    /// R(q) of the tip at the last controller evaluation (tool axes in base coordinates).
+    pub r_tip: Mat3,
+    /// R̃(0) = S(s₀)ᵀR(q₀): the tool's orientation relative to the path frame at the start of
+    /// the run (set by [`ClosedLoop::initial_state`]), the reference of the drift columns.
+    pub r_rel0: Mat3,
     j_v: Mat3xN,
+    j_w: Mat3xN,
     /// The nominal model's M, n, g for laws that need them.
     m_nominal: DMatrix<f64>,
     nle_nominal: VecN,
@@ -175,7 +181,10 @@ impl ClosedLoop {
             projection: controller_projection,
             projection_failure: None,
             p: Vec3::zeros(),
+            r_tip: Mat3::identity(),
+            r_rel0: Mat3::identity(),
             j_v: Mat3xN::zeros(n),
+            j_w: Mat3xN::zeros(n),
             m_nominal: DMatrix::zeros(n, n),
             nle_nominal: VecN::zeros(n),
             g_nominal: VecN::zeros(n),
@@ -223,6 +232,11 @@ impl ClosedLoop {
                 Err((_, nearest)) => nearest,
             };
         }
+        let (_, r0) = frenet_robot::pose_and_jacobian(&self.model, &mut self.data, q0, self.tip);
+        let f0 = self.path.frame(x[l.s()].clamp(dom.s_start, dom.s_end));
+        self.r_rel0 = f0.s_mat().transpose() * r0;
+        self.controller
+            .set_initial_relative_orientation(&self.r_rel0);
         x
     }
 
@@ -271,11 +285,17 @@ impl ClosedLoop {
         let l = self.layout;
         let s_dot_d = self.path.profile().s_dot(t);
         let q = &x[l.q()];
-        self.p = frenet_robot::position_and_jacobian(&self.model, &mut self.data, q, self.tip);
-        // J_v = the first three rows of the 6×n frame Jacobian (both column-major).
+        (self.p, self.r_tip) =
+            frenet_robot::pose_and_jacobian(&self.model, &mut self.data, q, self.tip);
+        // J_v, J_ω = rows 0..3 and 3..6 of the 6×n frame Jacobian (all column-major).
         let jac = self.data.jac.as_slice().chunks_exact(6);
-        for (jv, jc) in self.j_v.as_mut_slice().chunks_exact_mut(3).zip(jac) {
+        let cols = self.j_v.as_mut_slice().chunks_exact_mut(3);
+        for ((jv, jw), jc) in cols
+            .zip(self.j_w.as_mut_slice().chunks_exact_mut(3))
+            .zip(jac)
+        {
             jv.copy_from_slice(&jc[..3]);
+            jw.copy_from_slice(&jc[3..]);
         }
         self.project(x[l.s()]);
         let s = self.s;
@@ -299,6 +319,8 @@ impl ClosedLoop {
             q_dot,
             p: &self.p,
             j_v: &self.j_v,
+            r: &self.r_tip,
+            j_w: &self.j_w,
             model,
             path_rates: nd.path_rates.then_some(&self.path_rates),
             states: &x[l.states()],
@@ -330,6 +352,31 @@ impl ClosedLoop {
         if nd.gravity {
             let g = frenet_robot::gravity(&self.model, &mut self.data, q);
             self.g_nominal.copy_from(g);
+        }
+    }
+
+    /// R̃ = SᵀR: the tool's orientation relative to the path frame at the last evaluation.
+    #[inline]
+    pub fn r_rel(&self) -> Mat3 {
+        self.frame.s_mat().transpose() * self.r_tip
+    }
+
+    /// The R_0 the orientation error columns are measured against: the controller's full goal
+    /// when it gives one, else R̃(0) (docs/orientation.md).
+    pub fn orientation_reference(&self) -> Mat3 {
+        match self.controller.orientation_goal() {
+            Some(frenet_control::OrientationGoal::Full { r_0: Some(r) }) => *r,
+            _ => self.r_rel0,
+        }
+    }
+
+    /// The controller's axis goal (tool axis t in tool coordinates, b in SF coordinates), if any.
+    pub fn axis_goal(&self) -> Option<(Vec3, Vec3)> {
+        match self.controller.orientation_goal() {
+            Some(frenet_control::OrientationGoal::Axis { tool_axis, along }) => {
+                Some((*tool_axis, along.vector()))
+            }
+            _ => None,
         }
     }
 

@@ -116,6 +116,59 @@ pub struct RangeMetrics {
     pub within: bool,
 }
 
+/// The tool's orientation relative to the path frame, R̃ = SᵀR (docs/orientation.md), at every
+/// step [rad]. Accumulated as cosines (a trace per step), turned into angles by `finish`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct OrientationMetrics {
+    /// max_t ∠(R̃(0)ᵀR̃(t)): how far the tool turned relative to the path frame.
+    pub drift_max: f64,
+    /// max_t ∠(R̃ R_0ᵀ), R_0 the orientation goal's (R̃(0) without one).
+    pub error_max: f64,
+    /// The same over t ≥ 1 s (null when the run ended before).
+    pub error_max_after_1s: Option<f64>,
+    /// With an axis goal: max ∠(R̃t, b) over t ≥ 1 s, t the tool axis, b its SF target.
+    pub axis_angle_max_after_1s: Option<f64>,
+    #[serde(skip)]
+    cos_min: [f64; 4],
+    #[serde(skip)]
+    after_1s: bool,
+}
+
+impl OrientationMetrics {
+    fn new() -> Self {
+        OrientationMetrics {
+            drift_max: 0.0,
+            error_max: 0.0,
+            error_max_after_1s: None,
+            axis_angle_max_after_1s: None,
+            cos_min: [1.0; 4],
+            after_1s: false,
+        }
+    }
+
+    /// One step at t: the cosines of the drift angle, the error angle and (NaN without an
+    /// axis goal) the axis angle. Allocation-free.
+    #[inline]
+    pub fn add(&mut self, t: f64, cos_drift: f64, cos_error: f64, cos_axis: f64) {
+        let c = &mut self.cos_min;
+        c[0] = min_of(c[0], cos_drift);
+        c[1] = min_of(c[1], cos_error);
+        if t >= 1.0 {
+            self.after_1s = true;
+            c[2] = min_of(c[2], cos_error);
+            c[3] = min_of(c[3], cos_axis);
+        }
+    }
+
+    fn finish(&mut self, axis: bool) {
+        let angle = |c: f64| c.clamp(-1.0, 1.0).acos();
+        self.drift_max = angle(self.cos_min[0]);
+        self.error_max = angle(self.cos_min[1]);
+        self.error_max_after_1s = self.after_1s.then(|| angle(self.cos_min[2]));
+        self.axis_angle_max_after_1s = (self.after_1s && axis).then(|| angle(self.cos_min[3]));
+    }
+}
+
 /// Every metric of a run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Metrics {
@@ -138,6 +191,11 @@ pub struct Metrics {
     pub saturated_time: Vec<f64>,
     /// The saturation limits in force [N·m], if any.
     pub saturation_limit: Option<Vec<f64>>,
+    /// The tool's orientation relative to the path frame.
+    pub orientation: OrientationMetrics,
+    /// The controller has an axis goal (set by the run).
+    #[serde(skip)]
+    pub axis_goal: bool,
     /// Index into the signal values of each band.
     #[serde(skip)]
     band_index: Vec<usize>,
@@ -219,6 +277,8 @@ impl Metrics {
             sigma_min_time: 0.0,
             saturated_time: vec![0.0; n],
             saturation_limit: None,
+            orientation: OrientationMetrics::new(),
+            axis_goal: false,
             sig_min: vec![f64::INFINITY; summaries.len()],
             sig_max: vec![f64::NEG_INFINITY; summaries.len()],
             signals: summaries,
@@ -258,6 +318,7 @@ impl Metrics {
                 && r.upper_limit.is_none_or(|hi| r.max <= hi);
         }
         self.e_d_norm.whole.finish();
+        self.orientation.finish(self.axis_goal);
         // While running, after[k] holds only the samples in [WINDOWS[k], WINDOWS[k + 1]): one
         // update per sample instead of one per window. The windows nest, so suffix sums give
         // the statistics over t ≥ WINDOWS[k].

@@ -4,7 +4,9 @@
 //!
 //! Layout: t, s, s_dot, e_d1..3, e_d_norm, q1..n, q_dot1..n, then the controller's named
 //! signals (for λ-tracking q_dot_ref1..n, e_q_dot1..n, e_q1..n, E_norm, K), then u1..n, p_x,
-//! p_y, p_z, r_x, r_y, r_z, sigma_min, u_applied1..n.
+//! p_y, p_z, r_x, r_y, r_z, sigma_min, u_applied1..n, then the tool's orientation relative to
+//! the path frame (docs/orientation.md): orient_drift, e_o1..3, and axis_angle when the
+//! controller has an axis goal.
 
 use frenet_control::Signal;
 
@@ -15,8 +17,11 @@ const HEAD: [&str; 7] = ["t", "s", "s_dot", "e_d1", "e_d2", "e_d3", "e_d_norm"];
 /// The columns between u and u_applied.
 const TAIL: [&str; 7] = ["p_x", "p_y", "p_z", "r_x", "r_y", "r_z", "sigma_min"];
 
-/// Column names for an n-joint arm whose controller has `signals`.
-pub fn columns(n: usize, signals: &[Signal]) -> Vec<String> {
+/// The orientation columns after u_applied (axis_angle only with an axis goal).
+const ORIENTATION: [&str; 4] = ["orient_drift", "e_o1", "e_o2", "e_o3"];
+
+/// Column names for an n-joint arm whose controller has `signals` (and `axis` an axis goal).
+pub fn columns(n: usize, signals: &[Signal], axis: bool) -> Vec<String> {
     let mut c: Vec<String> = HEAD.iter().map(|s| s.to_string()).collect();
     for prefix in ["q", "q_dot"] {
         c.extend((1..=n).map(|i| format!("{prefix}{i}")));
@@ -27,6 +32,10 @@ pub fn columns(n: usize, signals: &[Signal]) -> Vec<String> {
     c.extend((1..=n).map(|i| format!("u{i}")));
     c.extend(TAIL.iter().map(|s| s.to_string()));
     c.extend((1..=n).map(|i| format!("u_applied{i}")));
+    c.extend(ORIENTATION.iter().map(|s| s.to_string()));
+    if axis {
+        c.push("axis_angle".into());
+    }
     c
 }
 
@@ -48,6 +57,18 @@ pub fn row_into(t: f64, x: &[f64], cl: &ClosedLoop, mut put: impl FnMut(f64)) {
         put(v);
     }
     cl.u_applied.iter().for_each(|&v| put(v));
+    // R̃ against R̃(0) (the drift) and against the reference R_0 (the error, log map, SF axes).
+    let r_rel = cl.r_rel();
+    let drift = frenet_control::orientation::log_vee(&(r_rel * cl.r_rel0.transpose())).norm();
+    let e_o =
+        frenet_control::orientation::log_vee(&(r_rel * cl.orientation_reference().transpose()));
+    for v in [drift, e_o[0], e_o[1], e_o[2]] {
+        put(v);
+    }
+    if let Some((t, b)) = cl.axis_goal() {
+        let a = r_rel * t;
+        put(a.cross(&b).norm().atan2(a.dot(&b)));
+    }
 }
 
 /// Rows of f64 in one flat buffer.
@@ -62,8 +83,9 @@ pub struct Recorder {
 
 impl Recorder {
     /// A recorder for `rows` expected rows (reserved up front so recording does not allocate).
-    pub fn new(n: usize, signals: &[Signal], rows: usize, enabled: bool) -> Self {
-        let names = columns(n, signals);
+    /// `axis`: the controller has an axis goal (the axis_angle column).
+    pub fn new(n: usize, signals: &[Signal], axis: bool, rows: usize, enabled: bool) -> Self {
+        let names = columns(n, signals, axis);
         let width = names.len();
         let data = if enabled {
             Vec::with_capacity(width * (rows + 2))

@@ -5,6 +5,8 @@ use std::time::Instant;
 
 use serde::Serialize;
 
+use frenet_control::math::{Mat3, Vec3};
+
 use crate::closed_loop::ClosedLoop;
 use crate::integrators::radau5::Radau5Stats;
 use crate::metrics::Metrics;
@@ -68,9 +70,17 @@ impl Simulation {
         let n_samples = (s.duration / s.every).round() as usize;
         let mut metrics = Metrics::new(n, &signals, &torque_limits, &torque_hard, &joint_limits);
         metrics.saturation_limit = self.cl.saturation.as_ref().map(|s| s.limit.clone());
+        let axis_goal = self.cl.axis_goal();
+        metrics.axis_goal = axis_goal.is_some();
         let mut run = Runner {
             limits: s.limits,
-            recorder: Recorder::new(n, &signals, n_samples + 1, record),
+            recorder: Recorder::new(
+                n,
+                &signals,
+                self.cl.axis_goal().is_some(),
+                n_samples + 1,
+                record,
+            ),
             metrics,
             joint_bounds: joint_limits
                 .iter()
@@ -80,6 +90,9 @@ impl Simulation {
             s_end: self.cl.path.domain().s_end,
             samples: 0,
             progress_every: (n_samples / 100).max(1),
+            r_rel0: self.cl.r_rel0,
+            r_ref: self.cl.orientation_reference(),
+            axis_goal,
         };
         let start = Instant::now();
         let termination = match self.period() {
@@ -217,6 +230,10 @@ struct Runner {
     s_end: f64,
     samples: u64,
     progress_every: usize,
+    /// R̃(0), the reference of the orientation error R_0, the axis goal (t, b): fixed per run.
+    r_rel0: Mat3,
+    r_ref: Mat3,
+    axis_goal: Option<(Vec3, Vec3)>,
 }
 
 impl Runner {
@@ -233,6 +250,16 @@ impl Runner {
             &x[l.q()],
             o.sigma_min,
         );
+        // cos ∠(A Bᵀ) = (tr(A Bᵀ) − 1)/2 = (Σ A∘B − 1)/2: a trace, no log map, per step.
+        let r_rel = cl.r_rel();
+        let cos_to = |b: &Mat3| 0.5 * (r_rel.component_mul(b).sum() - 1.0);
+        let cos_axis = match &self.axis_goal {
+            Some((t, b)) => (r_rel * t).dot(b),
+            None => f64::NAN,
+        };
+        self.metrics
+            .orientation
+            .add(t, cos_to(&self.r_rel0), cos_to(&self.r_ref), cos_axis);
         if cl.any_saturated {
             for (t_sat, &sat) in self.metrics.saturated_time.iter_mut().zip(&cl.saturated) {
                 if sat {

@@ -226,7 +226,7 @@ pub fn recompute_log(
     let q_first: Vec<f64> = q_cols.iter().map(|c| c[0]).collect();
     let mut x = cl.initial_state(&q_first, scenario.q_dot0(), scenario.duration());
     let orthogonal = cl.projection == frenet_control::Projection::Orthogonal;
-    let names = frenet_sim::recorder::columns(n, &signals);
+    let names = frenet_sim::recorder::columns(n, &signals, cl.axis_goal().is_some());
     // What a log cannot give: the law's integrated states (e_q, K, ‖E‖ of λ-tracking), the
     // applied torque; u comes from the log when it has it.
     let mut drop: Vec<bool> = vec![false; names.len()];

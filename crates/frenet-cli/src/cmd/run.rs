@@ -257,6 +257,34 @@ fn print_table(out: &mut dyn Write, s: &Scenario, r: &RunResult, dir: &Path) -> 
             format!("K(0) = {k0}")
         )?;
     }
+    // The tool's orientation relative to the path frame (docs/orientation.md).
+    let o = &m.orientation;
+    let deg = |v: f64| format!("{:.4}°", v.to_degrees());
+    writeln!(
+        out,
+        "{:<44} {:>16} {:>28}",
+        "max orientation drift ∠(R̃(0)ᵀR̃)",
+        deg(o.drift_max),
+        ""
+    )?;
+    if let Some(e) = o.error_max_after_1s {
+        writeln!(
+            out,
+            "{:<44} {:>16} {:>28}",
+            "max orientation error ∠(R̃R_0ᵀ) after 1 s",
+            deg(e),
+            ""
+        )?;
+    }
+    if let Some(e) = o.axis_angle_max_after_1s {
+        writeln!(
+            out,
+            "{:<44} {:>16} {:>28}",
+            "max tool-axis angle after 1 s",
+            deg(e),
+            ""
+        )?;
+    }
     writeln!(
         out,
         "{:<44} {:>11.4} m/rad {:>28}",

@@ -1,0 +1,298 @@
+//! Orientation control with respect to the Serret–Frenet frame (docs/orientation.md,
+//! eqs. 20–29): the tool's rotation R(q) seen from the path, R̃ = SᵀR, its error, the error's
+//! kinematics along the path (the orientation analogue of F in eq. 13) and the stacked task
+//! [position in SF coordinates; orientation] solved as eq. (14) is.
+
+use frenet_math::frame::Frame;
+use nalgebra::{Cholesky, Matrix6, U6, Vector6};
+
+use crate::kinematic::{KinematicController, KinematicReport};
+use crate::math::{Mat3, Mat3xN, Vec3, VecN};
+use crate::path_coords::PathCoords;
+
+/// An axis of the Serret–Frenet frame with a sign: index 0 = T, 1 = N, 2 = B.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SfAxis {
+    pub index: usize,
+    /// +1 or −1.
+    pub sign: f64,
+}
+
+impl SfAxis {
+    /// The unit vector in SF coordinates.
+    pub fn vector(&self) -> Vec3 {
+        let mut v = Vec3::zeros();
+        v[self.index] = self.sign;
+        v
+    }
+
+    /// The two other indices, in increasing order (the constrained components).
+    pub fn others(&self) -> [usize; 2] {
+        match self.index {
+            0 => [1, 2],
+            1 => [0, 2],
+            _ => [0, 1],
+        }
+    }
+}
+
+/// What the orientation task asks for.
+#[derive(Clone, Debug, PartialEq)]
+pub enum OrientationGoal {
+    /// R̃ = SᵀR → R_0, i.e. R → R_d(s) = S(s)·R_0 (3 constraints), eq. (20). `None`: R_0 is
+    /// the relative orientation at the start (set by the caller with
+    /// [`crate::Controller::set_initial_relative_orientation`], else taken at the first tick).
+    Full { r_0: Option<Mat3> },
+    /// Only the tool axis a = R·t (t in tool coordinates, unit) → S·b (2 constraints), eq. (25).
+    Axis { tool_axis: Vec3, along: SfAxis },
+}
+
+/// The orientation task: its goal and the gain k_o > 0 [1/s] (scalar, see docs/orientation.md).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrientationTask {
+    pub goal: OrientationGoal,
+    pub k_o: f64,
+}
+
+/// e = log(E)^∨ for a rotation E: the rotation vector (axis × angle, angle in [0, π]).
+pub fn log_vee(e: &Mat3) -> Vec3 {
+    let v = 0.5
+        * Vec3::new(
+            e[(2, 1)] - e[(1, 2)],
+            e[(0, 2)] - e[(2, 0)],
+            e[(1, 0)] - e[(0, 1)],
+        );
+    let c = 0.5 * (e.trace() - 1.0);
+    let s = v.norm();
+    let theta = s.atan2(c);
+    if c > -0.99 {
+        // θ/sin θ, with its series near 0.
+        let f = if s < 1e-8 {
+            1.0 + theta * theta / 6.0
+        } else {
+            theta / s
+        };
+        return v * f;
+    }
+    // Near π: the axis from the symmetric part, (E + Eᵀ)/2 = cos θ I + (1 − cos θ) u uᵀ.
+    let b = (0.5 * (e + e.transpose()) - Mat3::identity() * c) / (1.0 - c);
+    let k = if b[(0, 0)] >= b[(1, 1)] && b[(0, 0)] >= b[(2, 2)] {
+        0
+    } else if b[(1, 1)] >= b[(2, 2)] {
+        1
+    } else {
+        2
+    };
+    let mut u = b.column(k) / b[(k, k)].max(f64::MIN_POSITIVE).sqrt();
+    u /= u.norm();
+    // The sign of u from the skew part (sin θ ≥ 0).
+    if u.dot(&v) < 0.0 {
+        u = -u;
+    }
+    u * theta
+}
+
+/// The Darboux vector of the path in SF coordinates, w = (τ, 0, κ): W = [w]× (eq. 3).
+#[inline]
+pub fn darboux(frame: &Frame) -> Vec3 {
+    Vec3::new(frame.tau, 0.0, frame.kappa)
+}
+
+/// The orientation part of the task at one instant: e, L_o, F_o with ė = L_o q̇ + F_o exactly
+/// for the axis goal and ė = J_l⁻¹(e)(L_o q̇ + F_o) for the full goal (eqs. 22, 26).
+#[derive(Clone, Debug)]
+pub struct OrientationCoords {
+    /// Number of rows: 3 (full) or 2 (axis).
+    pub rows: usize,
+    /// The error, first `rows` entries (SF coordinates) [rad or 1].
+    pub e: Vec3,
+    /// L_o, first `rows` rows used [1].
+    pub l_o: Mat3xN,
+    /// F_o [rad/s or 1/s].
+    pub f_o: Vec3,
+    /// R̃ = SᵀR of the last update.
+    pub r_rel: Mat3,
+    /// The error angle [rad]: ‖e‖ (full) or ∠(a, S b) (axis).
+    pub angle: f64,
+    /// R_0 of a full goal given as "the initial relative orientation", once known.
+    pub r_0_initial: Option<Mat3>,
+}
+
+impl OrientationCoords {
+    pub fn new(n: usize) -> Self {
+        OrientationCoords {
+            rows: 3,
+            e: Vec3::zeros(),
+            l_o: Mat3xN::zeros(n),
+            f_o: Vec3::zeros(),
+            r_rel: Mat3::identity(),
+            angle: 0.0,
+            r_0_initial: None,
+        }
+    }
+
+    /// Fills e, L_o, F_o from the frame, the path speed ṡ, the tool rotation R and its angular
+    /// Jacobian J_ω (3×n, base axes). A full goal without R_0 takes R_0 = R̃ at the first
+    /// update unless [`OrientationCoords::r_0_initial`] was set. Allocation-free.
+    pub fn update(
+        &mut self,
+        goal: &OrientationGoal,
+        frame: &Frame,
+        s_dot: f64,
+        r: &Mat3,
+        j_w: &Mat3xN,
+    ) {
+        let st = frame.s_mat().transpose();
+        self.r_rel = st * r;
+        // ω̃ = Sᵀω − ṡ w = Sᵀ J_ω q̇ − ṡ w: the tool's angular velocity relative to the frame,
+        // in SF coordinates, eq. (21).
+        let f_rel = -s_dot * darboux(frame);
+        match goal {
+            OrientationGoal::Full { r_0 } => {
+                let r_0 = match r_0 {
+                    Some(r) => *r,
+                    None => *self.r_0_initial.get_or_insert(self.r_rel),
+                };
+                self.rows = 3;
+                self.e = log_vee(&(self.r_rel * r_0.transpose()));
+                self.angle = self.e.norm();
+                self.f_o = f_rel;
+                for (lc, jc) in self
+                    .l_o
+                    .as_mut_slice()
+                    .chunks_exact_mut(3)
+                    .zip(j_w.as_slice().chunks_exact(3))
+                {
+                    let c = st * Vec3::new(jc[0], jc[1], jc[2]);
+                    lc.copy_from_slice(c.as_slice());
+                }
+            }
+            OrientationGoal::Axis { tool_axis, along } => {
+                // ã = Sᵀ R t; d/dt ã = ω̃ × ã, so the two components ⊥ b move with
+                // rows of (L̃ q̇ + F̃) × ã, eq. (26).
+                let a = self.r_rel * *tool_axis;
+                let [i, k] = along.others();
+                self.rows = 2;
+                self.e = Vec3::new(a[i], a[k], 0.0);
+                let b = along.vector();
+                self.angle = a.cross(&b).norm().atan2(a.dot(&b));
+                let fa = f_rel.cross(&a);
+                self.f_o = Vec3::new(fa[i], fa[k], 0.0);
+                for (lc, jc) in self
+                    .l_o
+                    .as_mut_slice()
+                    .chunks_exact_mut(3)
+                    .zip(j_w.as_slice().chunks_exact(3))
+                {
+                    let c = (st * Vec3::new(jc[0], jc[1], jc[2])).cross(&a);
+                    lc.copy_from_slice(&[c[i], c[k], 0.0]);
+                }
+            }
+        }
+    }
+}
+
+/// Column j of the stacked task Jacobian J = [L; L_o] (6 entries; the last is 0 for the axis goal).
+#[inline(always)]
+fn column(pc: &PathCoords, oc: &OrientationCoords, j: usize) -> Vector6<f64> {
+    let (l, o) = (pc.l.column(j), oc.l_o.column(j));
+    Vector6::new(l[0], l[1], l[2], o[0], o[1], o[2])
+}
+
+/// λ_min of a symmetric positive semi-definite 6×6 matrix from its Cholesky factor by inverse
+/// iteration (12 steps from a fixed start, Rayleigh quotient: an upper bound of λ_min, exact
+/// to rounding once the ratio λ_min/λ_2 has been raised to the 24th power). `mask` zeroes the
+/// padded component of the axis goal (its unit diagonal is not an eigenvalue of the task).
+fn min_eigenvalue6(a: &Matrix6<f64>, chol: &Cholesky<f64, U6>, mask: &Vector6<f64>) -> f64 {
+    let mut x = Vector6::new(1.0, 0.9, 0.8, 0.7, 0.6, 0.5).component_mul(mask);
+    for _ in 0..12 {
+        x = chol.solve(&x).component_mul(mask);
+        let n = x.norm();
+        if !(n.is_finite() && n > 0.0) {
+            return 0.0;
+        }
+        x /= n;
+    }
+    (x.dot(&(a * x))).max(0.0)
+}
+
+/// The stacked law, eq. (27): q̇_ref = J#(v) with J = [L; L_o], v = [ḋ_d − K_k e_d − F;
+/// −k_o e − F_o], J# = Jᵀ(JJᵀ + μ²I)⁻¹ (μ = 0 without damping), and the null-space term
+/// (I − J#J) z of [`KinematicController`]. σ_min is that of J. Allocation-free.
+#[allow(clippy::too_many_arguments)]
+pub fn stacked_q_dot_ref_into(
+    law: &KinematicController,
+    k_o: f64,
+    pc: &PathCoords,
+    oc: &OrientationCoords,
+    d_d: &Vec3,
+    d_dot_d: &Vec3,
+    q: &[f64],
+    q_dot_ref: &mut VecN,
+    scratch: &mut VecN,
+) -> KinematicReport {
+    let n = pc.l.ncols();
+    let e_d = pc.d - d_d;
+    let mut a = Matrix6::zeros();
+    for j in 0..n {
+        let c = column(pc, oc, j);
+        a.ger(1.0, &c, &c, 1.0);
+    }
+    let mut mask = Vector6::repeat(1.0);
+    if oc.rows == 2 {
+        // The padded row: an identity entry keeps A invertible and leaves the rest untouched.
+        a[(5, 5)] = 1.0;
+        mask[5] = 0.0;
+    }
+    let fail = |sigma_min, mu2| KinematicReport {
+        e_d,
+        sigma_min,
+        mu2,
+        regular: false,
+    };
+    let Some(chol) = Cholesky::new(a) else {
+        q_dot_ref.fill(0.0);
+        return fail(0.0, 0.0);
+    };
+    let sigma_min = min_eigenvalue6(&a, &chol, &mask).sqrt();
+    let mut mu2 = 0.0;
+    let mut chol = chol;
+    if let Some(dls) = &law.damping
+        && sigma_min < dls.sigma_threshold
+    {
+        mu2 = (1.0 - (sigma_min / dls.sigma_threshold).powi(2)) * dls.mu_max.powi(2);
+        let damped = a + Matrix6::from_diagonal(&(mask * mu2));
+        match Cholesky::new(damped) {
+            Some(c) => chol = c,
+            None => {
+                q_dot_ref.fill(0.0);
+                return fail(sigma_min, mu2);
+            }
+        }
+    }
+    let v_p = d_dot_d - law.k_k.component_mul(&e_d) - pc.f;
+    let v_o = -k_o * oc.e - oc.f_o;
+    let v = Vector6::new(v_p[0], v_p[1], v_p[2], v_o[0], v_o[1], v_o[2]).component_mul(&mask);
+    let w = chol.solve(&v);
+    for j in 0..n {
+        q_dot_ref[j] = column(pc, oc, j).dot(&w);
+    }
+    if let Some(ns) = &law.null_space {
+        // (I − J#J) z = z − Jᵀ A⁻¹ (J z).
+        let mut jz = Vector6::zeros();
+        for j in 0..n {
+            scratch[j] = -ns.gain * (q[j] - ns.q_posture[j]);
+            jz += column(pc, oc, j) * scratch[j];
+        }
+        let w = chol.solve(&jz.component_mul(&mask));
+        for j in 0..n {
+            q_dot_ref[j] += scratch[j] - column(pc, oc, j).dot(&w);
+        }
+    }
+    KinematicReport {
+        e_d,
+        sigma_min,
+        mu2,
+        regular: true,
+    }
+}

@@ -112,7 +112,7 @@ fn summary_keys_and_figure_count_are_what_the_docs_say() {
     }
     assert!(block.contains("\"source\""), "scenario.source");
 
-    // The figures: 8 (16 files) for a run of more than 1 s on a 7-joint arm.
+    // The figures: 11 (22 files) for a run of more than 1 s on a 7-joint arm.
     let pngs = std::fs::read_dir(&out)
         .unwrap()
         .filter(|e| {
@@ -133,13 +133,13 @@ fn summary_keys_and_figure_count_are_what_the_docs_say() {
                 .is_some_and(|x| x == "svg")
         })
         .count();
-    assert_eq!((pngs, svgs), (10, 10));
+    assert_eq!((pngs, svgs), (11, 11));
     assert!(
-        docs.contains("gives all 10 (20 files)"),
+        docs.contains("gives all 11 (22 files)"),
         "docs/outputs.md's count"
     );
     let readme = repo_file("README.md");
-    assert!(readme.contains("10 figures"), "README's count");
+    assert!(readme.contains("11 figures"), "README's count");
     assert!(!readme.contains(" 8 figures"), "README's old count");
     let _ = std::fs::remove_dir_all(&dir);
 }

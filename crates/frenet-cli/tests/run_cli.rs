@@ -71,8 +71,11 @@ fn run_writes_every_output_and_refuses_to_overwrite() {
         header.contains(",p_x,p_y,p_z,r_x,r_y,r_z,sigma_min,u_applied1,"),
         "{header}"
     );
-    assert!(header.ends_with(",u_applied7"), "{header}");
-    assert_eq!(header.split(',').count(), 16 + 7 * 7);
+    assert!(
+        header.ends_with(",u_applied7,orient_drift,e_o1,e_o2,e_o3"),
+        "{header}"
+    );
+    assert_eq!(header.split(',').count(), 16 + 7 * 7 + 4);
     assert_eq!(csv.lines().count(), 1 + 30001);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

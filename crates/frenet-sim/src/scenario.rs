@@ -130,6 +130,81 @@ pub struct KinematicSection {
     /// Where P is projected onto the path: `"non-orthogonal"` (default, the paper) or
     /// `"orthogonal"` (the closest point).
     pub projection: Option<String>,
+    /// The orientation task stacked under the position (docs/orientation.md), off by default:
+    /// `{ goal = "full", k_o = 20.0 }` or `{ goal = "axis", along = "B", k_o = 20.0 }`.
+    pub orientation: Option<OrientationSection>,
+}
+
+/// `[controller.kinematic] orientation = { … }` (docs/orientation.md).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OrientationSection {
+    /// `"full"`: R → S(s)·R_0 (3 constraints); `"axis"`: the tool axis → S(s)·b (2).
+    pub goal: String,
+    /// k_o [1/s], a positive scalar (eq. 23).
+    pub k_o: f64,
+    /// full only: R_0 = Rz(yaw)·Ry(pitch)·Rx(roll) from [roll, pitch, yaw] [deg]; default: the
+    /// initial relative orientation R̃(0) = S(s₀)ᵀR(q₀).
+    pub rpy_deg: Option<[f64; 3]>,
+    /// axis only: b, a signed SF axis: "T", "N", "B", "-T", "-N", "-B" (default "B").
+    pub along: Option<String>,
+    /// axis only: the tool axis t in tool coordinates (default [0, 0, 1], tool z; normalized).
+    pub tool_axis: Option<[f64; 3]>,
+}
+
+/// The orientation task, as validated.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+#[serde(tag = "goal", rename_all = "kebab-case")]
+pub enum OrientationSpec {
+    /// R_0 as [roll, pitch, yaw] [rad], or null for R̃(0).
+    Full { k_o: f64, rpy: Option<[f64; 3]> },
+    /// `along` as given ("B", "-N", …), `tool_axis` unit.
+    Axis {
+        k_o: f64,
+        along: String,
+        tool_axis: [f64; 3],
+    },
+}
+
+impl OrientationSpec {
+    /// The controller's task.
+    pub fn task(&self) -> frenet_control::OrientationTask {
+        match self {
+            OrientationSpec::Full { k_o, rpy } => frenet_control::OrientationTask {
+                goal: frenet_control::OrientationGoal::Full {
+                    r_0: rpy
+                        .map(|[r, p, y]| *nalgebra::Rotation3::from_euler_angles(r, p, y).matrix()),
+                },
+                k_o: *k_o,
+            },
+            OrientationSpec::Axis {
+                k_o,
+                along,
+                tool_axis,
+            } => frenet_control::OrientationTask {
+                goal: frenet_control::OrientationGoal::Axis {
+                    tool_axis: (*tool_axis).into(),
+                    along: sf_axis(along).expect("validated"),
+                },
+                k_o: *k_o,
+            },
+        }
+    }
+}
+
+/// "T", "N", "B" with an optional sign.
+fn sf_axis(text: &str) -> Option<frenet_control::SfAxis> {
+    let (sign, name) = match text.strip_prefix('-') {
+        Some(rest) => (-1.0, rest),
+        None => (1.0, text.strip_prefix('+').unwrap_or(text)),
+    };
+    let index = match name {
+        "T" => 0,
+        "N" => 1,
+        "B" => 2,
+        _ => return None,
+    };
+    Some(frenet_control::SfAxis { index, sign })
 }
 
 /// The projection of P onto the path, as validated.
@@ -367,6 +442,8 @@ pub struct Scenario {
     pub(crate) projection: ProjectionKind,
     /// k_0 and q_posture [rad].
     pub(crate) null_space: Option<(f64, Vec<f64>)>,
+    /// The orientation task, if on.
+    pub(crate) orientation: Option<OrientationSpec>,
     /// The joint-space law of `[controller.dynamic]`.
     pub(crate) dynamic: DynamicLaw,
     pub(crate) duration: f64,
@@ -598,6 +675,10 @@ impl Scenario {
     pub fn null_space(&self) -> Option<(f64, &[f64])> {
         self.null_space.as_ref().map(|(k0, q)| (*k0, q.as_slice()))
     }
+    /// The orientation task of `[controller.kinematic] orientation`, if on.
+    pub fn orientation(&self) -> Option<&OrientationSpec> {
+        self.orientation.as_ref()
+    }
     /// The joint-space law of `[controller.dynamic]`.
     pub fn dynamic(&self) -> &DynamicLaw {
         &self.dynamic
@@ -669,7 +750,7 @@ impl Scenario {
     /// cascade law holds; also for a law written elsewhere (a Python callback, an example).
     pub fn kinematic_stage(&self) -> frenet_control::KinematicStage {
         let n = self.n();
-        frenet_control::KinematicStage::new(
+        let kinematic = frenet_control::KinematicStage::new(
             frenet_control::KinematicController {
                 k_k: self.k_k.into(),
                 damping: self.damping.as_ref().map(|d| frenet_control::Damping {
@@ -696,7 +777,11 @@ impl Scenario {
         .with_projection(match self.projection {
             ProjectionKind::NonOrthogonal => frenet_control::Projection::NonOrthogonal,
             ProjectionKind::Orthogonal => frenet_control::Projection::Orthogonal,
-        })
+        });
+        match &self.orientation {
+            Some(o) => kinematic.with_orientation(o.task()),
+            None => kinematic,
+        }
     }
 
     /// The controller the scenario describes.
@@ -971,6 +1056,64 @@ fn resolve(
 
 type Field = (String, String);
 
+/// `[controller.kinematic] orientation`, validated.
+fn orientation_spec(o: &OrientationSection) -> Result<OrientationSpec, Field> {
+    let at = |name: &str| format!("controller.kinematic.orientation.{name}");
+    let k_o = positive(&at("k_o"), o.k_o)?;
+    let only = |name: &str, given: bool, goal: &str| -> Result<(), Field> {
+        if given {
+            Err((at(name), format!("only with `goal = \"{goal}\"`")))
+        } else {
+            Ok(())
+        }
+    };
+    match o.goal.as_str() {
+        "full" => {
+            only("along", o.along.is_some(), "axis")?;
+            only("tool_axis", o.tool_axis.is_some(), "axis")?;
+            let rpy = match o.rpy_deg {
+                None => None,
+                Some(v) => {
+                    for (i, x) in v.iter().enumerate() {
+                        check_finite(*x).map_err(|m| (format!("{}[{i}]", at("rpy_deg")), m))?;
+                    }
+                    Some(v.map(f64::to_radians))
+                }
+            };
+            Ok(OrientationSpec::Full { k_o, rpy })
+        }
+        "axis" => {
+            only("rpy_deg", o.rpy_deg.is_some(), "full")?;
+            let along = o.along.clone().unwrap_or_else(|| "B".into());
+            if sf_axis(&along).is_none() {
+                return Err((
+                    at("along"),
+                    format!(
+                        "expected one of \"T\", \"N\", \"B\", \"-T\", \"-N\", \"-B\", found {along:?}"
+                    ),
+                ));
+            }
+            let t = o.tool_axis.unwrap_or([0.0, 0.0, 1.0]);
+            let norm = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+            if !(norm.is_finite() && norm > 1e-9) {
+                return Err((
+                    at("tool_axis"),
+                    format!("expected a finite nonzero vector, found {t:?}"),
+                ));
+            }
+            Ok(OrientationSpec::Axis {
+                k_o,
+                along,
+                tool_axis: t.map(|x| x / norm),
+            })
+        }
+        other => Err((
+            at("goal"),
+            format!("expected \"full\" or \"axis\", found {other:?}"),
+        )),
+    }
+}
+
 /// The `[controller.dynamic]` section of one `type`: its fields present and valid, the fields
 /// of other types refused.
 fn dynamic_law(dy: &DynamicSection, kin: &KinematicSection, n: usize) -> Result<DynamicLaw, Field> {
@@ -1068,6 +1211,14 @@ fn dynamic_law(dy: &DynamicSection, kin: &KinematicSection, n: usize) -> Result<
                 return Err((
                     "controller.kinematic.path_speed".into(),
                     "not implemented with `type = \"computed-torque\"`: its q̈_ref assumes ṡ = ṡ_d(t)"
+                        .into(),
+                ));
+            }
+            if kin.orientation.is_some() {
+                return Err((
+                    "controller.kinematic.orientation".into(),
+                    "not implemented with `type = \"computed-torque\"`: its q̈_ref is the \
+                     analytic derivative of the position task alone (docs/orientation.md)"
                         .into(),
                 ));
             }
@@ -1257,6 +1408,10 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
             };
             Some((ns.gain, posture))
         }
+    };
+    let orientation = match &kin.orientation {
+        None => None,
+        Some(o) => Some(orientation_spec(o)?),
     };
     let path_speed = match &kin.path_speed {
         None => PathSpeedSection::Profile,
@@ -1657,6 +1812,7 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         path_speed,
         projection,
         null_space,
+        orientation,
         dynamic,
         duration,
         control,

@@ -161,3 +161,34 @@ fn the_orthogonal_projection_steps_without_allocating_for_every_law_and_integrat
         }
     }
 }
+
+#[test]
+fn the_orientation_task_steps_without_allocating_for_every_law_that_takes_it() {
+    let lambda = "type = \"lambda-tracking\"\nk_p = 5.0\nk_d = 5.0\nlambda = 0.1\nk0 = 1.0";
+    let tasks = [
+        "orientation = { goal = \"full\", k_o = 20.0 }",
+        "orientation = { goal = \"full\", k_o = 20.0, rpy_deg = [0.0, 90.0, 0.0] }\nnull_space = { gain = 1.0 }\ndamping = { sigma_threshold = 0.5, mu_max = 0.1 }",
+        "orientation = { goal = \"axis\", along = \"-N\", k_o = 20.0 }",
+    ];
+    for law in [
+        lambda,
+        "type = \"pd-gravity\"\nk_p = 100.0\nk_d = 20.0",
+        "type = \"pid\"\nk_p = 100.0\nk_i = 50.0\nk_d = 20.0",
+    ] {
+        for task in tasks {
+            let text = PAPER_HELIX_TOML
+                .replace(lambda, law)
+                .replace("k_k = 50.0", &format!("k_k = 50.0\n{task}"));
+            assert!(text.contains(task));
+            for sim in ["", "integrator = \"radau5\""] {
+                let text = if sim.is_empty() {
+                    text.clone()
+                } else {
+                    text.replace("integrator = \"semi-implicit\"\nstep = 0.001", sim)
+                };
+                let n = step_allocations(&text);
+                assert_eq!(n, 0, "{law} {task} {sim}: {n} allocations in 50 steps");
+            }
+        }
+    }
+}

@@ -336,3 +336,57 @@ fn a_duration_too_long_for_the_step_is_blamed_on_the_duration() {
         ],
     );
 }
+
+#[test]
+fn bad_orientation_tasks_are_refused_with_the_field() {
+    let k = "k_k = 50.0";
+    let with = |task: &str| format!("k_k = 50.0\norientation = {task}");
+    let cases = [
+        (
+            "{ goal = \"full\", k_o = 0.0 }",
+            "controller.kinematic.orientation.k_o",
+        ),
+        (
+            "{ goal = \"twist\", k_o = 1.0 }",
+            "controller.kinematic.orientation.goal",
+        ),
+        (
+            "{ goal = \"axis\", k_o = 1.0, along = \"X\" }",
+            "controller.kinematic.orientation.along",
+        ),
+        (
+            "{ goal = \"axis\", k_o = 1.0, tool_axis = [0.0, 0.0, 0.0] }",
+            "controller.kinematic.orientation.tool_axis",
+        ),
+        (
+            "{ goal = \"axis\", k_o = 1.0, rpy_deg = [0.0, 0.0, 0.0] }",
+            "controller.kinematic.orientation.rpy_deg",
+        ),
+        (
+            "{ goal = \"full\", k_o = 1.0, along = \"B\" }",
+            "controller.kinematic.orientation.along",
+        ),
+        (
+            "{ goal = \"full\", k_o = 1.0, rpy_deg = [0.0, nan, 0.0] }",
+            "controller.kinematic.orientation.rpy_deg[1]",
+        ),
+        ("{ goal = \"full\", k_o = 1.0, gain = 2.0 }", "gain"),
+    ];
+    for (task, field) in cases {
+        let msg = refuse(&[(k, &with(task))]);
+        assert_names(&msg, &[field]);
+    }
+    // Computed torque differentiates the position task alone.
+    let lambda = "type = \"lambda-tracking\"\nk_p = 5.0\nk_d = 5.0\nlambda = 0.1\nk0 = 1.0";
+    let msg = refuse(&[
+        (k, &with("{ goal = \"full\", k_o = 1.0 }")),
+        (
+            lambda,
+            "type = \"computed-torque\"\nk_p = 100.0\nk_d = 20.0",
+        ),
+    ]);
+    assert_names(
+        &msg,
+        &["controller.kinematic.orientation", "computed-torque"],
+    );
+}

@@ -116,6 +116,8 @@ pub struct OrientationCoords {
     pub angle: f64,
     /// R_0 of a full goal given as "the initial relative orientation", once known.
     pub r_0_initial: Option<Mat3>,
+    /// The eigenvector estimate of λ_min(J Jᵀ), carried from tick to tick (warm start).
+    pub min_eigenvector: Vector6<f64>,
 }
 
 impl OrientationCoords {
@@ -128,6 +130,7 @@ impl OrientationCoords {
             r_rel: Mat3::identity(),
             angle: 0.0,
             r_0_initial: None,
+            min_eigenvector: Vector6::new(1.0, 0.9, 0.8, 0.7, 0.6, 0.5),
         }
     }
 
@@ -200,20 +203,34 @@ fn column(pc: &PathCoords, oc: &OrientationCoords, j: usize) -> Vector6<f64> {
 }
 
 /// λ_min of a symmetric positive semi-definite 6×6 matrix from its Cholesky factor by inverse
-/// iteration (12 steps from a fixed start, Rayleigh quotient: an upper bound of λ_min, exact
-/// to rounding once the ratio λ_min/λ_2 has been raised to the 24th power). `mask` zeroes the
-/// padded component of the axis goal (its unit diagonal is not an eigenvalue of the task).
-fn min_eigenvalue6(a: &Matrix6<f64>, chol: &Cholesky<f64, U6>, mask: &Vector6<f64>) -> f64 {
-    let mut x = Vector6::new(1.0, 0.9, 0.8, 0.7, 0.6, 0.5).component_mul(mask);
+/// iteration from `x` (the last tick's eigenvector: A changes little from tick to tick), until
+/// the Rayleigh quotient settles to 1e-12 relative (at most 12 steps); an upper bound of λ_min.
+/// `mask` zeroes the padded component of the axis goal (its unit diagonal is not an eigenvalue
+/// of the task). Leaves the eigenvector estimate in `x`.
+fn min_eigenvalue6(
+    a: &Matrix6<f64>,
+    chol: &Cholesky<f64, U6>,
+    mask: &Vector6<f64>,
+    x: &mut Vector6<f64>,
+) -> f64 {
+    let mut lambda = f64::INFINITY;
     for _ in 0..12 {
-        x = chol.solve(&x).component_mul(mask);
-        let n = x.norm();
+        let mut y = x.component_mul(mask);
+        chol.solve_mut(&mut y);
+        let n = y.norm();
         if !(n.is_finite() && n > 0.0) {
+            *x = Vector6::new(1.0, 0.9, 0.8, 0.7, 0.6, 0.5);
             return 0.0;
         }
-        x /= n;
+        *x = (y / n).component_mul(mask);
+        let l = x.dot(&(a * *x));
+        let settled = (lambda - l).abs() <= 1e-12 * l.abs();
+        lambda = l;
+        if settled {
+            break;
+        }
     }
-    (x.dot(&(a * x))).max(0.0)
+    lambda.max(0.0)
 }
 
 /// The stacked law, eq. (27): q̇_ref = J#(v) with J = [L; L_o], v = [ḋ_d − K_k e_d − F;
@@ -224,7 +241,7 @@ pub fn stacked_q_dot_ref_into(
     law: &KinematicController,
     k_o: f64,
     pc: &PathCoords,
-    oc: &OrientationCoords,
+    oc: &mut OrientationCoords,
     d_d: &Vec3,
     d_dot_d: &Vec3,
     q: &[f64],
@@ -254,7 +271,8 @@ pub fn stacked_q_dot_ref_into(
         q_dot_ref.fill(0.0);
         return fail(0.0, 0.0);
     };
-    let sigma_min = min_eigenvalue6(&a, &chol, &mask).sqrt();
+    let sigma_min = min_eigenvalue6(&a, &chol, &mask, &mut oc.min_eigenvector).sqrt();
+    let oc = &*oc;
     let mut mu2 = 0.0;
     let mut chol = chol;
     if let Some(dls) = &law.damping

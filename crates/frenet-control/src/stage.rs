@@ -51,6 +51,11 @@ pub struct KinematicStage {
     pub orientation: Option<OrientationTask>,
     /// e, L_o, F_o of the last update when `orientation` is on (eqs. 20–26).
     pub orient: OrientationCoords,
+    /// Joint-velocity limits v_max,i > 0 on q̇_ref [rad/s] (docs/constraints.md), off by default:
+    /// q̇_ref is scaled by c = min(1, min_i v_max,i/|q̇_ref,i|), the direction of the task kept.
+    pub velocity_limit: Option<VecN>,
+    /// c of the last update (1 when no limit binds).
+    pub velocity_scale: f64,
     /// φ of the last update: ṡ = φ·ṡ_d.
     pub s_dot_factor: f64,
     /// d, L, F of the last update (eqs. 9–13).
@@ -75,6 +80,8 @@ impl KinematicStage {
             projection: Projection::NonOrthogonal,
             orientation: None,
             orient: OrientationCoords::new(n),
+            velocity_limit: None,
+            velocity_scale: 1.0,
             s_dot_factor: 1.0,
             coords: PathCoords::new(n),
             report: KinematicReport {
@@ -97,6 +104,12 @@ impl KinematicStage {
     /// With a path-speed law other than the profile.
     pub fn with_path_speed(mut self, law: PathSpeedLaw) -> Self {
         self.path_speed = law;
+        self
+    }
+
+    /// With joint-velocity limits on q̇_ref [rad/s], one per joint, positive.
+    pub fn with_velocity_limit(mut self, limit: VecN) -> Self {
+        self.velocity_limit = Some(limit);
         self
     }
 
@@ -146,7 +159,7 @@ impl KinematicStage {
                     &self.law,
                     task.k_o,
                     &self.coords,
-                    &self.orient,
+                    &mut self.orient,
                     &self.d_d,
                     &self.d_dot_d,
                     input.q,
@@ -155,6 +168,9 @@ impl KinematicStage {
                 )
             }
         };
+        if let Some(limit) = &self.velocity_limit {
+            self.velocity_scale = scale_into_limits(&mut self.q_dot_ref, limit);
+        }
         let e_q_dot = self.e_q_dot.as_mut_slice().iter_mut();
         for ((e, &qd), &qr) in e_q_dot.zip(input.q_dot).zip(self.q_dot_ref.as_slice()) {
             *e = qd - qr;
@@ -268,5 +284,31 @@ impl KinematicStage {
         } else {
             Status::Singular
         };
+    }
+}
+
+/// Scales `q_dot_ref` by c = min(1, min_i limit_i/|q̇_ref,i|) so that |q̇_ref,i| ≤ limit_i for
+/// every i, keeping its direction (the task is slowed, not bent); returns c. The clamp after
+/// the scaling only removes the last ulp of rounding. Allocation-free.
+pub fn scale_into_limits(q_dot_ref: &mut VecN, limit: &VecN) -> f64 {
+    let mut ratio: f64 = 1.0;
+    for (q, l) in q_dot_ref.iter().zip(limit.iter()) {
+        let r = q.abs() / l;
+        if r > ratio {
+            ratio = r;
+        }
+    }
+    if !ratio.is_finite() {
+        q_dot_ref.fill(0.0);
+        return 0.0;
+    }
+    if ratio > 1.0 {
+        let c = 1.0 / ratio;
+        for (q, l) in q_dot_ref.iter_mut().zip(limit.iter()) {
+            *q = (*q * c).clamp(-l, *l);
+        }
+        c
+    } else {
+        1.0
     }
 }

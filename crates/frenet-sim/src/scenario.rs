@@ -108,7 +108,23 @@ pub struct SensorsSection {
 pub struct ControllerSection {
     pub kinematic: KinematicSection,
     pub dynamic: DynamicSection,
+    /// Constraints in the law (docs/constraints.md), off by default.
+    pub constraints: Option<ConstraintsSection>,
 }
+
+/// `[controller.constraints]` (docs/constraints.md).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ConstraintsSection {
+    /// Joint-velocity limits on q̇_ref by name: `"gen3"` (0.8727 rad/s per joint, Kinova's
+    /// ros2_kortex joint_limits.yaml) or `"urdf"` (the model's `limit velocity`).
+    pub joint_velocity: Option<String>,
+    /// Joint-velocity limits on q̇_ref [rad/s]: a number or one per joint, positive.
+    pub joint_velocity_limit: Option<ScalarOrList>,
+}
+
+/// The Gen3's joint speed limit in Kinova's ros2_kortex `joint_limits.yaml` [rad/s] (50°/s).
+pub const GEN3_JOINT_VELOCITY_LIMIT: f64 = 0.8727;
 
 /// `[controller.kinematic]`: eq. (14).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -444,6 +460,8 @@ pub struct Scenario {
     pub(crate) null_space: Option<(f64, Vec<f64>)>,
     /// The orientation task, if on.
     pub(crate) orientation: Option<OrientationSpec>,
+    /// Joint-velocity limits on q̇_ref [rad/s], if on.
+    pub(crate) joint_velocity_limit: Option<Vec<f64>>,
     /// The joint-space law of `[controller.dynamic]`.
     pub(crate) dynamic: DynamicLaw,
     pub(crate) duration: f64,
@@ -679,6 +697,10 @@ impl Scenario {
     pub fn orientation(&self) -> Option<&OrientationSpec> {
         self.orientation.as_ref()
     }
+    /// The joint-velocity limits on q̇_ref of `[controller.constraints]` [rad/s], if on.
+    pub fn joint_velocity_limit(&self) -> Option<&[f64]> {
+        self.joint_velocity_limit.as_deref()
+    }
     /// The joint-space law of `[controller.dynamic]`.
     pub fn dynamic(&self) -> &DynamicLaw {
         &self.dynamic
@@ -778,8 +800,12 @@ impl Scenario {
             ProjectionKind::NonOrthogonal => frenet_control::Projection::NonOrthogonal,
             ProjectionKind::Orthogonal => frenet_control::Projection::Orthogonal,
         });
-        match &self.orientation {
+        let kinematic = match &self.orientation {
             Some(o) => kinematic.with_orientation(o.task()),
+            None => kinematic,
+        };
+        match &self.joint_velocity_limit {
+            Some(l) => kinematic.with_velocity_limit(nalgebra::DVector::from_column_slice(l)),
             None => kinematic,
         }
     }
@@ -1055,6 +1081,62 @@ fn resolve(
 }
 
 type Field = (String, String);
+
+/// `[controller.constraints]` joint_velocity / joint_velocity_limit, validated.
+fn joint_velocity_limits(
+    c: &ConstraintsSection,
+    model: &frenet_robot::Model,
+    dynamic: &DynamicLaw,
+    n: usize,
+) -> Result<Option<Vec<f64>>, Field> {
+    let field = |name: &str| format!("controller.constraints.{name}");
+    let limits = match (&c.joint_velocity, &c.joint_velocity_limit) {
+        (None, None) => return Ok(None),
+        (Some(_), Some(_)) => {
+            return Err((
+                field("joint_velocity"),
+                "give either `joint_velocity` or `joint_velocity_limit`, not both".into(),
+            ));
+        }
+        (None, Some(v)) => list(&field("joint_velocity_limit"), v, n, true)?,
+        (Some(name), None) => match name.as_str() {
+            "gen3" => vec![GEN3_JOINT_VELOCITY_LIMIT; n],
+            "urdf" => {
+                let mut v = Vec::with_capacity(n);
+                for j in model.joints() {
+                    match j.velocity_limit {
+                        Some(l) if l.is_finite() && l > 0.0 => v.push(l),
+                        _ => {
+                            return Err((
+                                field("joint_velocity"),
+                                format!(
+                                    "\"urdf\": joint {} has no positive velocity limit in the model",
+                                    j.name
+                                ),
+                            ));
+                        }
+                    }
+                }
+                v
+            }
+            other => {
+                return Err((
+                    field("joint_velocity"),
+                    format!("expected \"gen3\" or \"urdf\", found {other:?}"),
+                ));
+            }
+        },
+    };
+    if matches!(dynamic, DynamicLaw::ComputedTorque { .. }) {
+        return Err((
+            field("joint_velocity"),
+            "not implemented with `type = \"computed-torque\"`: its q̈_ref is the derivative of \
+             the unscaled q̇_ref (docs/constraints.md)"
+                .into(),
+        ));
+    }
+    Ok(Some(limits))
+}
 
 /// `[controller.kinematic] orientation`, validated.
 fn orientation_spec(o: &OrientationSection) -> Result<OrientationSpec, Field> {
@@ -1431,6 +1513,10 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         }
     };
     let dynamic = dynamic_law(&raw.controller.dynamic, kin, n)?;
+    let joint_velocity_limit = match &raw.controller.constraints {
+        None => None,
+        Some(c) => joint_velocity_limits(c, &model, &dynamic, n)?,
+    };
     // [simulation]
     let sim = &raw.simulation;
     let duration = positive("simulation.duration", sim.duration.unwrap_or(30.0))?;
@@ -1813,6 +1899,7 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         projection,
         null_space,
         orientation,
+        joint_velocity_limit,
         dynamic,
         duration,
         control,

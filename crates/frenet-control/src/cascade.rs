@@ -23,6 +23,11 @@ pub struct Cascade {
     pub e_norm: f64,
     /// K̇ of the last tick, eq. (18).
     pub k_dot: f64,
+    /// Torque limits |u_i| ≤ u_max,i for the anti-windup (docs/constraints.md), off by default.
+    pub anti_windup: Option<VecN>,
+    /// Joints whose e_q integration the anti-windup held at the last tick.
+    held: Vec<bool>,
+    e_q_prev: Vec<f64>,
 }
 
 impl Cascade {
@@ -35,7 +40,18 @@ impl Cascade {
             e: VecN::zeros(n),
             e_norm: 0.0,
             k_dot: 0.0,
+            anti_windup: None,
+            held: vec![false; n],
+            e_q_prev: vec![0.0; n],
         }
+    }
+
+    /// With the anti-windup of e_q and K against the torque limits u_max [N·m] (eq. 31): while
+    /// |u_i| ≥ u_max,i, e_q,i is not integrated in the direction that grows |u_i|, and K does
+    /// not grow while any joint is saturated.
+    pub fn with_anti_windup(mut self, u_max: VecN) -> Self {
+        self.anti_windup = Some(u_max);
+        self
     }
 }
 
@@ -102,6 +118,23 @@ impl Controller for Cascade {
         self.k_dot = k_dot;
         out.state_dot[..n].copy_from_slice(st.e_q_dot.as_slice());
         out.state_dot[n] = k_dot;
+        if let Some(u_max) = &self.anti_windup {
+            // u = −K(K_d ė_q + K_p e_q): integrating ė_q,i grows |u_i| when ė_q,i·u_i < 0.
+            let mut any = false;
+            for i in 0..n {
+                let (u, de) = (out.u[i], st.e_q_dot[i]);
+                let saturated = u.abs() >= u_max[i];
+                any |= saturated;
+                self.held[i] = saturated && de * u < 0.0;
+                if self.held[i] {
+                    out.state_dot[i] = 0.0;
+                }
+            }
+            if any && k_dot > 0.0 {
+                self.k_dot = 0.0;
+                out.state_dot[n] = 0.0;
+            }
+        }
         let sig = &mut out.signals;
         sig[..n].copy_from_slice(st.q_dot_ref.as_slice());
         sig[n..2 * n].copy_from_slice(st.e_q_dot.as_slice());
@@ -120,7 +153,14 @@ impl Controller for Cascade {
         q_dot_end: Option<&[f64]>,
     ) {
         let n = self.joints();
+        self.e_q_prev.copy_from_slice(&states[..n]);
         self.kinematic.advance_e_q(&mut states[..n], dt, q_dot_end);
+        // The held joints keep their e_q (the tick's rule, see `with_anti_windup`).
+        for ((e, &prev), &held) in states[..n].iter_mut().zip(&self.e_q_prev).zip(&self.held) {
+            if held {
+                *e = prev;
+            }
+        }
         states[n] += dt * out.state_dot[n];
     }
 

@@ -121,6 +121,8 @@ pub struct ConstraintsSection {
     pub joint_velocity: Option<String>,
     /// Joint-velocity limits on q̇_ref [rad/s]: a number or one per joint, positive.
     pub joint_velocity_limit: Option<ScalarOrList>,
+    /// λ-tracking aware of `[plant] torque_limit`: no windup of e_q and K while u saturates.
+    pub torque_anti_windup: Option<bool>,
 }
 
 /// The Gen3's joint speed limit in Kinova's ros2_kortex `joint_limits.yaml` [rad/s] (50°/s).
@@ -462,6 +464,8 @@ pub struct Scenario {
     pub(crate) orientation: Option<OrientationSpec>,
     /// Joint-velocity limits on q̇_ref [rad/s], if on.
     pub(crate) joint_velocity_limit: Option<Vec<f64>>,
+    /// The λ-tracking anti-windup against the plant's torque limits, if on.
+    pub(crate) torque_anti_windup: bool,
     /// The joint-space law of `[controller.dynamic]`.
     pub(crate) dynamic: DynamicLaw,
     pub(crate) duration: f64,
@@ -828,7 +832,11 @@ impl Scenario {
                     lambda: *lambda,
                     k_max: *k_max,
                 };
-                Box::new(frenet_control::Cascade::new(kinematic, law, *k0))
+                let cascade = frenet_control::Cascade::new(kinematic, law, *k0);
+                match (&self.plant.saturation, self.torque_anti_windup) {
+                    (Some(sat), true) => Box::new(cascade.with_anti_windup(v(&sat.limit))),
+                    _ => Box::new(cascade),
+                }
             }
             DynamicLaw::PdGravity { k_p, k_d } => {
                 Box::new(frenet_control::PdGravity::new(kinematic, v(k_p), v(k_d)))
@@ -1517,6 +1525,31 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         None => None,
         Some(c) => joint_velocity_limits(c, &model, &dynamic, n)?,
     };
+    let torque_anti_windup = raw
+        .controller
+        .constraints
+        .as_ref()
+        .and_then(|c| c.torque_anti_windup)
+        .unwrap_or(false);
+    if torque_anti_windup {
+        let field = "controller.constraints.torque_anti_windup";
+        if !matches!(dynamic, DynamicLaw::LambdaTracking { .. }) {
+            return Err((
+                field.into(),
+                "not implemented for this law: only `type = \"lambda-tracking\"` has it \
+                 (docs/constraints.md)"
+                    .into(),
+            ));
+        }
+        if raw.plant.torque_limit.as_deref().unwrap_or("none") == "none" {
+            return Err((
+                field.into(),
+                "needs `[plant] torque_limit = \"continuous\"` or `\"hard\"`: the limits it \
+                 respects"
+                    .into(),
+            ));
+        }
+    }
     // [simulation]
     let sim = &raw.simulation;
     let duration = positive("simulation.duration", sim.duration.unwrap_or(30.0))?;
@@ -1900,6 +1933,7 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         null_space,
         orientation,
         joint_velocity_limit,
+        torque_anti_windup,
         dynamic,
         duration,
         control,

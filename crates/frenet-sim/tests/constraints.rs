@@ -91,6 +91,18 @@ fn velocity_limits_are_refused_with_computed_torque_and_bad_values() {
         None,
     );
     assert!(msg.contains("not both"), "{msg}");
+    let msg = refuse("torque_anti_windup = true", None);
+    assert!(
+        msg.contains("controller.constraints.torque_anti_windup") && msg.contains("torque_limit"),
+        "{msg}"
+    );
+    let pid = "type = \"pid\"\nk_p = 100.0\nk_i = 50.0\nk_d = 20.0";
+    let msg = refuse("torque_anti_windup = true", Some(pid));
+    assert!(
+        msg.contains("controller.constraints.torque_anti_windup")
+            && msg.contains("lambda-tracking"),
+        "{msg}"
+    );
     let msg = refuse("torque = true", None);
     assert!(msg.contains("torque"), "{msg}");
     // The URDF's limits (1.3963 and 1.2218 rad/s on the Gen3) are read from the model.
@@ -99,4 +111,55 @@ fn velocity_limits_are_refused_with_computed_torque_and_bad_values() {
     let l = s.joint_velocity_limit().unwrap();
     assert_eq!(l.len(), 7);
     assert!(l.iter().all(|&v| v == 1.3963 || v == 1.2218), "{l:?}");
+}
+
+/// The anti-windup's rule at every step of the 10 cm start with K_k = 50 under the continuous
+/// torque limits: while a joint's command is saturated K does not grow, and a held e_q,i does
+/// not move; without it the same run winds K up and ends on the torque guard within 10 ms.
+#[test]
+fn the_anti_windup_holds_k_and_e_q_while_u_saturates() {
+    let base = OFF_PATH
+        .replace("origin = [0.0, 0.0, 0.03]", "origin = [0.0, 0.0, 0.10]")
+        .replace("k_k = 10.0", "k_k = 50.0")
+        .replace(
+            "[controller.kinematic]",
+            "[plant]\ntorque_limit = \"continuous\"\n\n[controller.kinematic]",
+        );
+    let with = format!("{base}\n[controller.constraints]\ntorque_anti_windup = true\n");
+    let s = Scenario::from_toml(&with, "t.toml", "t", None).unwrap();
+    let limit = s.plant().saturation.as_ref().unwrap().limit.clone();
+    let mut sim = s.simulation();
+    let (n, mut saturated_steps) = (7, 0);
+    for step in 0..300 {
+        let before = sim.x().to_vec();
+        if sim.step().is_err() {
+            break;
+        }
+        let cl = sim.closed_loop();
+        let u = &cl.out.u;
+        let l = cl.layout;
+        let (states0, states1) = (&before[l.states()], &sim.x()[l.states()]);
+        if (0..n).any(|i| u[i].abs() >= limit[i]) {
+            saturated_steps += 1;
+            assert!(
+                states1[n] <= states0[n],
+                "step {step}: K grew while saturated"
+            );
+        }
+        for i in 0..n {
+            let growing = u[i].abs() >= limit[i] && cl.out.signals[n + i] * u[i] < 0.0;
+            if growing {
+                assert_eq!(states1[i], states0[i], "step {step}: e_q{} moved", i + 1);
+            }
+        }
+    }
+    assert!(saturated_steps > 10, "{saturated_steps}");
+    let s = Scenario::from_toml(&base, "t.toml", "t", None).unwrap();
+    let r = frenet_sim::simulate(&s, false, &mut |_| {});
+    assert_eq!(
+        r.termination.kind,
+        frenet_sim::TerminationKind::TorqueLimit,
+        "{}",
+        r.termination
+    );
 }

@@ -86,7 +86,7 @@ fn log_vee_inverts_exp_from_zero_to_pi() {
         1.5,
         2.9,
         3.1,
-        3.14159,
+        std::f64::consts::PI - 1e-4,
         std::f64::consts::PI - 1e-9,
     ]
     .into_iter()

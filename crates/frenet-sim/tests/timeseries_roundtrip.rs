@@ -69,7 +69,7 @@ fn awkward_doubles_read_back_bit_for_bit() {
         f64::INFINITY,
         f64::NEG_INFINITY,
     ];
-    let mut rec = Recorder::new(1, &[], 2, true);
+    let mut rec = Recorder::new(1, &[], false, 2, true);
     // Rows of the recorder's width, cycling through the awkward values.
     let cells = rec.width * awkward.len();
     rec.data = (0..cells).map(|k| awkward[k % awkward.len()]).collect();
@@ -113,7 +113,7 @@ fn parquet_reads_back_bit_for_bit() {
     assert_eq!(names, r.recorder.names());
     assert_bits_equal(&values, &r.recorder.data);
     // Every bit pattern, NaN payloads included: Parquet stores the IEEE bits.
-    let mut rec = Recorder::new(1, &[], 2, true);
+    let mut rec = Recorder::new(1, &[], false, 2, true);
     let patterns = [
         0.0,
         -0.0,

@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use crate::joint_groups::JointGroup;
 use crate::table::Table;
 use frenet_report::{Band, Figure, LineStyle, Panel, Path3d, Path3dSeries, PlotError, Series};
 
@@ -18,6 +19,21 @@ fn col(rec: &Table, name: &str) -> Vec<f64> {
     rec.col(name)
 }
 
+/// " (not in: B, C)" naming the runs that lack every one of `names` (a log without torques),
+/// or "" when all have one: the figure says what it cannot show rather than drawing it empty.
+pub fn missing_note(runs: &[RunSeries<'_>], names: &[String]) -> String {
+    let missing: Vec<&str> = runs
+        .iter()
+        .filter(|r| names.iter().all(|n| r.rec.get(n).is_none()))
+        .map(|r| r.label)
+        .collect();
+    if missing.is_empty() {
+        String::new()
+    } else {
+        format!(" (not in: {})", missing.join(", "))
+    }
+}
+
 fn joint_panels(
     runs: &[RunSeries<'_>],
     prefix: &str,
@@ -27,7 +43,11 @@ fn joint_panels(
 ) -> Vec<Panel> {
     joints
         .map(|i| Panel {
-            title: format!("joint {}", i + 1),
+            title: format!(
+                "joint {}{}",
+                i + 1,
+                missing_note(runs, &[format!("{prefix}{}", i + 1)])
+            ),
             y_label: unit.to_string(),
             // An input without the column (a log without torques) is left out, not drawn empty.
             series: runs
@@ -56,11 +76,13 @@ fn joint_panels(
 }
 
 /// Writes every figure of a run (or of overlaid runs) into `dir`. `bound(i)` is 2λ/K_d,i;
-/// `zoom_from` [s] starts the zoomed e_d figure. Returns the stems written.
+/// `zoom_from` [s] starts the zoomed e_d figure; the ė_q, q and u figures are drawn per joint
+/// group ([`crate::joint_groups`]), q against `q_limits`. Returns the stems written.
 pub fn write_all(
     dir: &Path,
     runs: &[RunSeries<'_>],
-    n: usize,
+    groups: &[JointGroup],
+    q_limits: &[Option<(f64, f64)>],
     bound: &dyn Fn(usize) -> f64,
     lambda: f64,
     zoom_from: f64,
@@ -147,11 +169,9 @@ pub fn write_all(
         ));
     }
 
-    // Figs. 8–9: ė_q for large (1–4) and small (5–7) joints with ±2λ/K_d.
-    let large = 0..n.min(4);
-    let small = n.min(4)..n;
-    let groups = [("large", large), ("small", small)];
-    for (name, joints) in groups.iter().cloned() {
+    // Figs. 8–9: ė_q per joint group (the Gen3: large 1–4, small 5–7) with ±2λ/K_d.
+    for g in groups {
+        let (name, joints) = (g.name.as_str(), g.range.clone());
         if joints.is_empty() {
             continue;
         }
@@ -187,13 +207,70 @@ pub fn write_all(
                 )),
             ));
         }
-        // Figs. 10–11: torques.
+        // q against the joint limits (drawn as the band where the model gives them).
+        let mut q_panels = joint_panels(runs, "q", "[rad or m]", joints.clone(), None);
+        for (p, i) in q_panels.iter_mut().zip(joints.clone()) {
+            if let Some(Some((lo, hi))) = q_limits.get(i) {
+                p.band = Some(Band {
+                    label: format!("limits [{lo:.3}, {hi:.3}]"),
+                    lower: *lo,
+                    upper: *hi,
+                });
+            }
+        }
+        jobs.push((
+            format!("q_{name}"),
+            Job::Figure(Figure {
+                title: format!("Joint positions q and their limits, {name} joints"),
+                x_label: "t [s]".into(),
+                panels: q_panels,
+                x_range: None,
+            }),
+        ));
+        // Figs. 10–11: torques, of the runs that have them; none at all: no figure.
+        let u_names: Vec<String> = joints.clone().map(|i| format!("u{}", i + 1)).collect();
+        if runs
+            .iter()
+            .all(|r| u_names.iter().all(|c| r.rec.get(c).is_none()))
+        {
+            continue;
+        }
+        // Where the applied torque differs from the commanded (saturation, an actuator model): both.
+        let mut u_panels = joint_panels(runs, "u", "[N·m]", joints.clone(), None);
+        let saturated = |r: &RunSeries<'_>, i: usize| match (
+            r.rec.get(&format!("u{}", i + 1)),
+            r.rec.get(&format!("u_applied{}", i + 1)),
+        ) {
+            (Some(u), Some(a)) => u.iter().zip(a).any(|(u, a)| u != a),
+            _ => false,
+        };
+        let any_saturated = runs.iter().any(|r| joints.clone().any(|i| saturated(r, i)));
+        if any_saturated {
+            for (p, i) in u_panels.iter_mut().zip(joints.clone()) {
+                for s in p.series.iter_mut() {
+                    s.label = format!("commanded {}", s.label);
+                }
+                for r in runs.iter().filter(|r| saturated(r, i)) {
+                    p.series.push(Series {
+                        label: format!("applied {}", r.label),
+                        x: col(r.rec, "t"),
+                        y: col(r.rec, &format!("u_applied{}", i + 1)),
+                        style: LineStyle::Dotted,
+                        color: if r.color == 4 { 5 } else { 4 },
+                    });
+                }
+            }
+        }
         jobs.push((
             format!("u_{name}"),
             Job::Figure(Figure {
-                title: format!("Control torques u, {name} joints [N·m]"),
+                title: if any_saturated {
+                    format!("Control torques u, {name} joints [N·m]: commanded and applied")
+                } else {
+                    format!("Control torques u, {name} joints [N·m]")
+                },
                 x_label: "t [s]".into(),
-                panels: joint_panels(runs, "u", "[N·m]", joints, None),
+                panels: u_panels,
                 x_range: None,
             }),
         ));
@@ -201,7 +278,7 @@ pub fn write_all(
 
     // K(t) and ‖E‖ with λ, for the runs whose law has them (λ-tracking); left out otherwise.
     let one = |name: &str, title: &str, unit: &str| Panel {
-        title: title.into(),
+        title: format!("{title}{}", missing_note(runs, &[name.to_string()])),
         y_label: unit.into(),
         series: runs
             .iter()
@@ -234,6 +311,26 @@ pub fn write_all(
             "gain".into(),
             Job::Figure(Figure {
                 title: "Adaptive gain K(t) and ‖E‖".into(),
+                x_label: "t [s]".into(),
+                panels,
+                x_range: None,
+            }),
+        ));
+    }
+    // Progress along the path and the distance from singularity.
+    let panels: Vec<Panel> = [
+        one("s", "path parameter s", "[m]"),
+        one("s_dot", "path speed ṡ", "[m/s]"),
+        one("sigma_min", "σ_min(L), smallest singular value", "[1]"),
+    ]
+    .into_iter()
+    .filter(|p| !p.series.is_empty())
+    .collect();
+    if !panels.is_empty() {
+        jobs.push((
+            "progress".into(),
+            Job::Figure(Figure {
+                title: "Path parameter s, speed ṡ and σ_min(L)".into(),
                 x_label: "t [s]".into(),
                 panels,
                 x_range: None,

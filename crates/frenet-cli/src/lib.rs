@@ -10,6 +10,7 @@ use clap::{Parser, Subcommand};
 
 pub mod cmd;
 pub mod figures;
+pub mod joint_groups;
 pub mod numfmt;
 pub mod outdir;
 pub mod path_progress;

@@ -724,3 +724,46 @@ fn time_grids_below_a_nanosecond_or_too_large_are_refused() {
         assert!(!out.exists(), "a refused compare wrote {}", out.display());
     }
 }
+
+#[test]
+fn a_log_of_only_t_and_q_leaves_the_runs_torques_and_k_drawn_and_says_what_it_lacks() {
+    let dir = scratch("tq-only");
+    let (run_dir, log) = run_and_log(&dir, 1, "");
+    let out = dir.join("cmp");
+    let code = frenet(&[
+        "compare".into(),
+        s(&run_dir),
+        s(&log),
+        "--scenario".into(),
+        s(&paper()),
+        "--out".into(),
+        s(&out),
+        "--labels".into(),
+        "sim,robot".into(),
+    ])
+    .unwrap();
+    assert_eq!(code, 0);
+    // The run's torques and K are drawn (its legend entry present); the log's absence is named
+    // in every panel title; no panel is left without a series (the SVG has a polyline or the
+    // envelope's bars per panel only when data is drawn, so check the legend per panel).
+    for (stem, panels) in [("u_large", 4), ("u_small", 3), ("gain", 2)] {
+        let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
+        assert_eq!(
+            svg.matches("(not in: robot)").count(),
+            panels,
+            "{stem}: every panel says the log lacks it"
+        );
+        assert!(
+            svg.matches(">sim<").count() + svg.matches("(sim)<").count() >= panels,
+            "{stem}: the run's series is in every panel's legend"
+        );
+        assert!(
+            !svg.contains(">robot<"),
+            "{stem}: the log is not in the legend"
+        );
+    }
+    // ė_q and e_d are recomputed from the log's q: both inputs drawn, nothing said missing.
+    let svg = std::fs::read_to_string(out.join("e_q_dot_large.svg")).unwrap();
+    assert!(!svg.contains("not in:"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -133,13 +133,13 @@ fn summary_keys_and_figure_count_are_what_the_docs_say() {
                 .is_some_and(|x| x == "svg")
         })
         .count();
-    assert_eq!((pngs, svgs), (11, 11));
+    assert_eq!((pngs, svgs), (14, 14));
     assert!(
-        docs.contains("gives all 11 (22 files)"),
+        docs.contains("gives all 14 (28 files)"),
         "docs/outputs.md's count"
     );
     let readme = repo_file("README.md");
-    assert!(readme.contains("11 figures"), "README's count");
-    assert!(!readme.contains(" 8 figures"), "README's old count");
+    assert!(readme.contains("14 figures"), "README's count");
+    assert!(!readme.contains(" 11 figures"), "README's old count");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -684,6 +684,7 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         }
     }
     let a = &inputs[0];
+    let a_robot = a.robot.clone();
     for b in &inputs[1..] {
         if let (Some(ra), Some(rb)) = (&a.robot, &b.robot)
             && !same_robot(ra, rb)
@@ -856,7 +857,24 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
                 color,
             })
             .collect();
-        figures::write_all(staged.path(), &runs, n, &bound, lambda, 1.0)?;
+        // Joint groups from the scenario's model, else from A's built-in robot; a URDF run
+        // compared without --scenario is grouped as a model without effort limits.
+        let model = match &scenario {
+            Some(s) => Some(s.model().clone()),
+            None => a_robot
+                .as_deref()
+                .and_then(|r| frenet_robot::Model::builtin(r).ok()),
+        };
+        let groups = match &model {
+            Some(m) if m.joints().len() == n => crate::joint_groups::joint_groups(m.joints()),
+            _ => crate::joint_groups::unrated(n),
+        };
+        let limits = model
+            .as_ref()
+            .filter(|m| m.joints().len() == n)
+            .map(|m| crate::joint_groups::q_limits(m.joints()))
+            .unwrap_or_default();
+        figures::write_all(staged.path(), &runs, &groups, &limits, &bound, lambda, 1.0)?;
     }
     let final_dir = staged.commit()?;
 

@@ -164,7 +164,9 @@ pub fn write_results(
             style: LineStyle::Solid,
             color: 0,
         }];
-        figures::write_all(dir, &runs, scenario.n(), &bound, lambda, 1.0)?;
+        let groups = crate::joint_groups::joint_groups(scenario.model().joints());
+        let limits = crate::joint_groups::q_limits(scenario.model().joints());
+        figures::write_all(dir, &runs, &groups, &limits, &bound, lambda, 1.0)?;
     }
     Ok(())
 }

@@ -744,8 +744,7 @@ fn a_log_of_only_t_and_q_leaves_the_runs_torques_and_k_drawn_and_says_what_it_la
     .unwrap();
     assert_eq!(code, 0);
     // The run's torques and K are drawn (its legend entry present); the log's absence is named
-    // in every panel title; no panel is left without a series (the SVG has a polyline or the
-    // envelope's bars per panel only when data is drawn, so check the legend per panel).
+    // in every panel title; no panel is left without a series (each has the run's legend entry).
     for (stem, panels) in [("u_large", 4), ("u_small", 3), ("gain", 2)] {
         let svg = std::fs::read_to_string(out.join(format!("{stem}.svg"))).unwrap();
         assert_eq!(
@@ -753,14 +752,18 @@ fn a_log_of_only_t_and_q_leaves_the_runs_torques_and_k_drawn_and_says_what_it_la
             panels,
             "{stem}: every panel says the log lacks it"
         );
+        // The SVG writes each text on a line of its own.
+        let legend = |label: &str| {
+            let tail = format!("({label})");
+            svg.lines()
+                .filter(|l| l.trim() == label || l.trim().ends_with(&tail))
+                .count()
+        };
         assert!(
-            svg.matches(">sim<").count() + svg.matches("(sim)<").count() >= panels,
+            legend("sim") >= panels,
             "{stem}: the run's series is in every panel's legend"
         );
-        assert!(
-            !svg.contains(">robot<"),
-            "{stem}: the log is not in the legend"
-        );
+        assert_eq!(legend("robot"), 0, "{stem}: the log is not in the legend");
     }
     // ė_q and e_d are recomputed from the log's q: both inputs drawn, nothing said missing.
     let svg = std::fs::read_to_string(out.join("e_q_dot_large.svg")).unwrap();

@@ -78,7 +78,9 @@ pub fn q_limits(joints: &[JointInfo]) -> Vec<Option<(f64, f64)>> {
 
 /// Runs of consecutive joints whose effort limits stay within a factor 2 of each other.
 fn by_effort(effort: &[Option<f64>]) -> Vec<std::ops::Range<usize>> {
-    let mut out: Vec<(std::ops::Range<usize>, Option<(f64, f64)>)> = Vec::new();
+    // Each run with the (smallest, largest) limit in it, None for joints without one.
+    type Span = Option<(f64, f64)>;
+    let mut out: Vec<(std::ops::Range<usize>, Span)> = Vec::new();
     for (i, e) in effort.iter().enumerate() {
         let e = e.filter(|v| v.is_finite() && *v > 0.0);
         if let Some((r, span)) = out.last_mut() {

@@ -54,7 +54,7 @@ pub struct LiveArgs {
     #[arg(long)]
     pub force: bool,
     /// The run's duration [s] [default: the scenario's].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub duration: Option<f64>,
     /// Scenario overrides FIELD=VALUE (as `frenet run --set`).
     #[arg(long)]
@@ -63,29 +63,29 @@ pub struct LiveArgs {
     #[arg(long, value_enum, default_value = "clamp")]
     pub torque_limit: TorqueMode,
     /// The torque-rate limit [N·m/s] on every joint [default: GuardConfig::for_model's].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub torque_rate: Option<f64>,
     /// The ‖e_d‖ bound [m].
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.05)]
     pub e_d_max: f64,
     /// sim backend: state packet latency [s].
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub latency: f64,
     /// sim backend: uniform extra delay in [0, JITTER] [s].
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub jitter: f64,
     /// sim backend: probability that a state packet is lost.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub drop: f64,
     /// sim backend: probability that a state packet is late by --late-by.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub late: f64,
-    #[arg(long, default_value_t = 0.005)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.005)]
     pub late_by: f64,
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     pub seed: u64,
     /// The CPU the loop is pinned to [default: the last one].
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     pub cpu: Option<usize>,
 }
 
@@ -99,7 +99,7 @@ pub struct ArmSimArgs {
     #[arg(long)]
     pub scenario: Option<PathBuf>,
     /// End after this long without a datagram from the client [s].
-    #[arg(long, default_value_t = 5.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = 5.0)]
     pub idle: f64,
 }
 

@@ -60,6 +60,10 @@ impl Controller for Cascade {
         self.kinematic.projection
     }
 
+    fn needs(&self) -> crate::Needs {
+        self.kinematic.needs()
+    }
+
     fn orientation_goal(&self) -> Option<&crate::OrientationGoal> {
         self.kinematic.orientation.as_ref().map(|t| &t.goal)
     }
@@ -153,12 +157,17 @@ impl Controller for Cascade {
         q_dot_end: Option<&[f64]>,
     ) {
         let n = self.joints();
-        self.e_q_prev.copy_from_slice(&states[..n]);
-        self.kinematic.advance_e_q(&mut states[..n], dt, q_dot_end);
-        // The held joints keep their e_q (the tick's rule, see `with_anti_windup`).
-        for ((e, &prev), &held) in states[..n].iter_mut().zip(&self.e_q_prev).zip(&self.held) {
-            if held {
-                *e = prev;
+        if self.anti_windup.is_none() {
+            self.kinematic.advance_e_q(&mut states[..n], dt, q_dot_end);
+        } else {
+            self.e_q_prev.copy_from_slice(&states[..n]);
+            self.kinematic.advance_e_q(&mut states[..n], dt, q_dot_end);
+            // The held joints keep their e_q (the tick's rule, see `with_anti_windup`).
+            let held = self.e_q_prev.iter().zip(&self.held);
+            for (e, (&prev, &held)) in states[..n].iter_mut().zip(held) {
+                if held {
+                    *e = prev;
+                }
             }
         }
         states[n] += dt * out.state_dot[n];

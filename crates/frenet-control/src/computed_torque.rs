@@ -92,6 +92,7 @@ impl Controller for ComputedTorque {
             path_rates: true,
             ..Needs::default()
         }
+        .union(self.kinematic.needs())
     }
 
     fn state_names(&self) -> Vec<String> {

@@ -35,6 +35,24 @@ pub struct Needs {
     pub j_v_dot: bool,
     /// s̈_d(t) and the path's κ′(s), τ′(s) ([`PathRates`]).
     pub path_rates: bool,
+    /// The tool rotation R(q) and the angular Jacobian J_ω(q) ([`ControlInput::r`],
+    /// [`ControlInput::j_w`]): laws with an orientation task. Without it the caller skips them
+    /// (the position-only tick does not pay for the rotation) and passes `None`.
+    pub orientation: bool,
+}
+
+impl Needs {
+    /// What either `self` or `other` needs.
+    pub fn union(self, other: Needs) -> Needs {
+        Needs {
+            mass_matrix: self.mass_matrix | other.mass_matrix,
+            bias: self.bias | other.bias,
+            gravity: self.gravity | other.gravity,
+            j_v_dot: self.j_v_dot | other.j_v_dot,
+            path_rates: self.path_rates | other.path_rates,
+            orientation: self.orientation | other.orientation,
+        }
+    }
 }
 
 /// The model quantities of [`Needs`], each present when it was asked for.
@@ -80,10 +98,12 @@ pub struct ControlInput<'a> {
     pub p: &'a Vec3,
     /// J_v(q), 3×n, eq. (7).
     pub j_v: &'a Mat3xN,
-    /// R(q): the tool frame's axes in base coordinates (docs/orientation.md).
-    pub r: &'a Mat3,
-    /// J_ω(q), 3×n: ω = J_ω q̇ in base axes (rows 3..6 of the frame Jacobian, eq. 6).
-    pub j_w: &'a Mat3xN,
+    /// R(q): the tool frame's axes in base coordinates (docs/orientation.md), when
+    /// [`Needs::orientation`].
+    pub r: Option<&'a Mat3>,
+    /// J_ω(q), 3×n: ω = J_ω q̇ in base axes (rows 3..6 of the frame Jacobian, eq. 6), when
+    /// [`Needs::orientation`].
+    pub j_w: Option<&'a Mat3xN>,
     /// The model terms of [`Controller::needs`].
     pub model: ModelTerms<'a>,
     /// The path's rates, when [`Needs::path_rates`].

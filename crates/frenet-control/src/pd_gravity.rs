@@ -75,6 +75,7 @@ impl Controller for PdGravity {
             gravity: true,
             ..Needs::default()
         }
+        .union(self.kinematic.needs())
     }
 
     fn state_names(&self) -> Vec<String> {

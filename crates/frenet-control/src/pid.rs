@@ -38,6 +38,10 @@ impl Controller for Pid {
         self.kinematic.projection
     }
 
+    fn needs(&self) -> crate::Needs {
+        self.kinematic.needs()
+    }
+
     fn orientation_goal(&self) -> Option<&crate::OrientationGoal> {
         self.kinematic.orientation.as_ref().map(|t| &t.goal)
     }

@@ -2,7 +2,7 @@
 //! (eqs. 9–13), the reference velocity of eq. (14) and the velocity error ė_q = q̇ − q̇_ref of
 //! eq. (16). A law's `tick` calls [`KinematicStage::update`] and then computes its torque.
 
-use crate::controller::{ControlInput, ControlOutput, PathRates, Status};
+use crate::controller::{ControlInput, ControlOutput, Needs, PathRates, Status};
 use crate::kinematic::{KinematicController, KinematicReport};
 use crate::math::{Mat3, Mat3xN, Vec3, VecN};
 use crate::orientation::{OrientationCoords, OrientationTask, stacked_q_dot_ref_into};
@@ -113,6 +113,15 @@ impl KinematicStage {
         self
     }
 
+    /// What the stage needs from the caller beyond p and J_v: R(q) and J_ω(q) with an
+    /// orientation task. Every law on the stage adds this to its own [`Needs`].
+    pub fn needs(&self) -> Needs {
+        Needs {
+            orientation: self.orientation.is_some(),
+            ..Needs::default()
+        }
+    }
+
     /// With an orientation task stacked under the position task (eq. 27).
     pub fn with_orientation(mut self, task: OrientationTask) -> Self {
         self.orientation = Some(task);
@@ -153,8 +162,13 @@ impl KinematicStage {
                 &mut self.scratch,
             ),
             Some(task) => {
-                self.orient
-                    .update(&task.goal, input.frame, s_dot, input.r, input.j_w);
+                let r = input
+                    .r
+                    .expect("a stage with an orientation task declares Needs::orientation");
+                let j_w = input
+                    .j_w
+                    .expect("a stage with an orientation task declares Needs::orientation");
+                self.orient.update(&task.goal, input.frame, s_dot, r, j_w);
                 stacked_q_dot_ref_into(
                     &self.law,
                     task.k_o,

@@ -52,9 +52,9 @@ fn input<'a>(
         q_dot,
         p,
         j_v,
-        // No orientation task here: R and J_ω are not read (leaked once per call, a test).
-        r: Box::leak(Box::new(nalgebra::Matrix3::identity())),
-        j_w: Box::leak(Box::new(Mat3xN::zeros(j_v.ncols()))),
+        // No orientation task here: the stage does not ask for R and J_ω.
+        r: None,
+        j_w: None,
         model: ModelTerms::default(),
         path_rates: None,
         states,

@@ -311,7 +311,7 @@ impl Controller for PythonLaw {
         self.stage.joints()
     }
     fn needs(&self) -> Needs {
-        self.needs
+        self.needs.union(self.stage.needs())
     }
     fn projection(&self) -> frenet_control::Projection {
         self.stage.projection

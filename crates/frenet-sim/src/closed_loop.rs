@@ -115,8 +115,9 @@ pub struct ClosedLoop {
     pub projection_failure: Option<ProjectionFailure>,
     /// p of the last controller evaluation [m].
     pub p: Vec3,
-    /// R(q) of the tip at the last controller evaluation (tool axes in base coordinates).
-    pub r_tip: Mat3,
+    /// R(q) of the tip at the last controller evaluation, filled when the law needs it
+    /// ([`Needs::orientation`]); read through [`ClosedLoop::r_tip`].
+    r_tip: Mat3,
     /// R̃(0) = S(s₀)ᵀR(q₀): the tool's orientation relative to the path frame at the start of
     /// the run (set by [`ClosedLoop::initial_state`]), the reference of the drift columns.
     pub r_rel0: Mat3,
@@ -285,17 +286,24 @@ impl ClosedLoop {
         let l = self.layout;
         let s_dot_d = self.path.profile().s_dot(t);
         let q = &x[l.q()];
-        (self.p, self.r_tip) =
-            frenet_robot::pose_and_jacobian(&self.model, &mut self.data, q, self.tip);
-        // J_v, J_ω = rows 0..3 and 3..6 of the 6×n frame Jacobian (all column-major).
+        self.p = frenet_robot::position_and_jacobian(&self.model, &mut self.data, q, self.tip);
+        // J_v, J_ω = rows 0..3 and 3..6 of the 6×n frame Jacobian (all column-major); R and J_ω
+        // only for a law that asks (the drift columns take R from the placements, `r_tip`).
         let jac = self.data.jac.as_slice().chunks_exact(6);
         let cols = self.j_v.as_mut_slice().chunks_exact_mut(3);
-        for ((jv, jw), jc) in cols
-            .zip(self.j_w.as_mut_slice().chunks_exact_mut(3))
-            .zip(jac)
-        {
-            jv.copy_from_slice(&jc[..3]);
-            jw.copy_from_slice(&jc[3..]);
+        if self.needs.orientation {
+            self.r_tip = frenet_robot::frame_rotation(&self.model, &self.data, self.tip);
+            for ((jv, jw), jc) in cols
+                .zip(self.j_w.as_mut_slice().chunks_exact_mut(3))
+                .zip(jac)
+            {
+                jv.copy_from_slice(&jc[..3]);
+                jw.copy_from_slice(&jc[3..]);
+            }
+        } else {
+            for (jv, jc) in cols.zip(jac) {
+                jv.copy_from_slice(&jc[..3]);
+            }
         }
         self.project(x[l.s()]);
         let s = self.s;
@@ -319,8 +327,8 @@ impl ClosedLoop {
             q_dot,
             p: &self.p,
             j_v: &self.j_v,
-            r: &self.r_tip,
-            j_w: &self.j_w,
+            r: self.needs.orientation.then_some(&self.r_tip),
+            j_w: self.needs.orientation.then_some(&self.j_w),
             model,
             path_rates: nd.path_rates.then_some(&self.path_rates),
             states: &x[l.states()],
@@ -355,10 +363,23 @@ impl ClosedLoop {
         }
     }
 
+    /// R(q) of the tip at the last evaluation (tool axes in base coordinates): the one the law
+    /// was given, or, for a law without an orientation task, from the placements that
+    /// evaluation left in the workspace (nothing moves them before the next evaluation: the
+    /// step's M and n on a shared plant are at the same q).
+    #[inline]
+    pub fn r_tip(&self) -> Mat3 {
+        if self.needs.orientation {
+            self.r_tip
+        } else {
+            frenet_robot::frame_rotation(&self.model, &self.data, self.tip)
+        }
+    }
+
     /// R̃ = SᵀR: the tool's orientation relative to the path frame at the last evaluation.
     #[inline]
     pub fn r_rel(&self) -> Mat3 {
-        self.frame.s_mat().transpose() * self.r_tip
+        self.frame.s_mat().transpose() * self.r_tip()
     }
 
     /// The R_0 the orientation error columns are measured against: the controller's full goal

@@ -70,6 +70,18 @@ fn min_of(m: f64, x: f64) -> f64 {
     if x < m { x } else { m }
 }
 
+/// lo = min(lo, x), hi = max(hi, x), element-wise (as [`min_of`] / [`max_of`]).
+#[inline(always)]
+fn min_max_into(lo: &mut [f64], hi: &mut [f64], x: &[f64]) {
+    // Indexing over one common length (not a nested zip): the loop becomes minpd/maxpd.
+    let n = x.len().min(lo.len()).min(hi.len());
+    let (lo, hi, x) = (&mut lo[..n], &mut hi[..n], &x[..n]);
+    for i in 0..n {
+        lo[i] = min_of(lo[i], x[i]);
+        hi[i] = max_of(hi[i], x[i]);
+    }
+}
+
 /// ‖e_d‖ [m].
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct PathErrorMetrics {
@@ -169,6 +181,30 @@ impl OrientationMetrics {
     }
 }
 
+/// What [`Metrics::add`] updates at every step, one flat array per quantity (struct of arrays:
+/// each pass is a short loop over contiguous f64 that vectorizes, with no per-band indirection).
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Accumulators {
+    /// Index into the signal values of each band, its bound, running max |value|, last time
+    /// above the bound (−∞: never).
+    band_index: Vec<usize>,
+    band_bound: Vec<f64>,
+    band_max_abs: Vec<f64>,
+    band_last_exceeded: Vec<f64>,
+    /// Per span [WINDOWS[k], WINDOWS[k + 1]) and band (row-major, k × bands): max |value| and
+    /// Σ value²; the span's sample count is `e_d_norm.after[k].samples` (the same samples).
+    band_span_max: Vec<f64>,
+    band_span_sum_sq: Vec<f64>,
+    /// Running min and max of every signal column.
+    sig_min: Vec<f64>,
+    sig_max: Vec<f64>,
+    /// Running min and max of u and of q, per joint.
+    u_min: Vec<f64>,
+    u_max: Vec<f64>,
+    q_min: Vec<f64>,
+    q_max: Vec<f64>,
+}
+
 /// Every metric of a run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Metrics {
@@ -196,15 +232,10 @@ pub struct Metrics {
     /// The controller has an axis goal (set by the run).
     #[serde(skip)]
     pub axis_goal: bool,
-    /// Index into the signal values of each band.
+    /// The per-step accumulators, flat arrays (`bands`, `signals`, `torque` and `joints` are
+    /// filled from them by `finish`).
     #[serde(skip)]
-    band_index: Vec<usize>,
-    /// Running min, max and last value of every signal column (one array each, so the per-step
-    /// update is a few vectorized passes; `signals` is filled from them by `finish`).
-    #[serde(skip)]
-    sig_min: Vec<f64>,
-    #[serde(skip)]
-    sig_max: Vec<f64>,
+    acc: Accumulators,
 
     #[serde(skip)]
     finished: bool,
@@ -264,7 +295,6 @@ impl Metrics {
                 after: windows(),
                 ..Default::default()
             },
-            bands,
             u_squared_integral: 0.0,
             torque: (0..n)
                 .map(|i| range(i + 1, torque_limits[i].map(|l| -l), torque_limits[i]))
@@ -279,10 +309,22 @@ impl Metrics {
             saturation_limit: None,
             orientation: OrientationMetrics::new(),
             axis_goal: false,
-            sig_min: vec![f64::INFINITY; summaries.len()],
-            sig_max: vec![f64::NEG_INFINITY; summaries.len()],
+            acc: Accumulators {
+                band_bound: bands.iter().map(|b| b.bound).collect(),
+                band_max_abs: vec![0.0; bands.len()],
+                band_last_exceeded: vec![f64::NEG_INFINITY; bands.len()],
+                band_span_max: vec![0.0; WINDOWS.len() * bands.len()],
+                band_span_sum_sq: vec![0.0; WINDOWS.len() * bands.len()],
+                band_index,
+                sig_min: vec![f64::INFINITY; summaries.len()],
+                sig_max: vec![f64::NEG_INFINITY; summaries.len()],
+                u_min: vec![f64::INFINITY; n],
+                u_max: vec![f64::NEG_INFINITY; n],
+                q_min: vec![f64::INFINITY; n],
+                q_max: vec![f64::NEG_INFINITY; n],
+            },
+            bands,
             signals: summaries,
-            band_index,
             finished: false,
         }
     }
@@ -309,9 +351,26 @@ impl Metrics {
             return;
         }
         self.finished = true;
+        let a = &self.acc;
         for (k, s) in self.signals.iter_mut().enumerate() {
-            (s.min, s.max) = (self.sig_min[k], self.sig_max[k]);
+            (s.min, s.max) = (a.sig_min[k], a.sig_max[k]);
             s.end = last_signals.get(k).copied().unwrap_or(f64::NAN);
+        }
+        for (i, r) in self.torque.iter_mut().enumerate() {
+            (r.min, r.max) = (a.u_min[i], a.u_max[i]);
+        }
+        for (i, r) in self.joints.iter_mut().enumerate() {
+            (r.min, r.max) = (a.q_min[i], a.q_max[i]);
+        }
+        let nb = self.bands.len();
+        for (j, b) in self.bands.iter_mut().enumerate() {
+            b.max_abs = a.band_max_abs[j];
+            b.last_exceeded = Some(a.band_last_exceeded[j]).filter(|t| t.is_finite());
+            for (k, w) in b.after.iter_mut().enumerate() {
+                w.max_acc = a.band_span_max[k * nb + j];
+                w.sum_sq = a.band_span_sum_sq[k * nb + j];
+                w.samples = self.e_d_norm.after[k].samples;
+            }
         }
         for r in self.torque.iter_mut().chain(self.joints.iter_mut()) {
             r.within = r.lower_limit.is_none_or(|lo| r.min >= lo)
@@ -357,32 +416,33 @@ impl Metrics {
             m.peak = e_d_norm;
             m.peak_time = t;
         }
-        for (b, &i) in self.bands.iter_mut().zip(&self.band_index) {
+        let a = &mut self.acc;
+        // One pass over the bands; within a span also its max and Σ value² (see `finish`).
+        let nb = a.band_index.len();
+        let k = span.unwrap_or(0);
+        let (span_max, span_sq) = (
+            &mut a.band_span_max[k * nb..(k + 1) * nb],
+            &mut a.band_span_sum_sq[k * nb..(k + 1) * nb],
+        );
+        let (bound, max_abs, last) = (
+            &a.band_bound[..nb],
+            &mut a.band_max_abs[..nb],
+            &mut a.band_last_exceeded[..nb],
+        );
+        let in_span = span.is_some();
+        for (j, &i) in a.band_index.iter().enumerate() {
             let e = signals[i].abs();
-            b.max_abs = max_of(b.max_abs, e);
-            if let Some(k) = span {
-                b.after[k].add(e);
+            max_abs[j] = max_of(max_abs[j], e);
+            last[j] = if e > bound[j] { t } else { last[j] };
+            if in_span {
+                span_max[j] = max_of(span_max[j], e);
+                span_sq[j] += e * e;
             }
-            if e > b.bound {
-                b.last_exceeded = Some(t);
-            }
         }
-        let columns = self.sig_min.iter_mut().zip(self.sig_max.iter_mut());
-        for ((lo, hi), &x) in columns.zip(signals) {
-            *lo = min_of(*lo, x);
-            *hi = max_of(*hi, x);
-        }
-        let mut u2 = 0.0;
-        for (r, &x) in self.torque.iter_mut().zip(u) {
-            r.min = min_of(r.min, x);
-            r.max = max_of(r.max, x);
-            u2 += x * x;
-        }
-        self.u_squared_integral += u2 * dt;
-        for (r, &x) in self.joints.iter_mut().zip(q) {
-            r.min = min_of(r.min, x);
-            r.max = max_of(r.max, x);
-        }
+        min_max_into(&mut a.sig_min, &mut a.sig_max, signals);
+        min_max_into(&mut a.u_min, &mut a.u_max, u);
+        min_max_into(&mut a.q_min, &mut a.q_max, q);
+        self.u_squared_integral += u.iter().map(|x| x * x).sum::<f64>() * dt;
         if sigma_min < self.sigma_min {
             self.sigma_min = sigma_min;
             self.sigma_min_time = t;

@@ -257,9 +257,16 @@ impl Runner {
             Some((t, b)) => (r_rel * t).dot(b),
             None => f64::NAN,
         };
+        let cos_drift = cos_to(&self.r_rel0);
+        // Without a given R_0 the error is the drift (one trace, not two).
+        let cos_error = if self.r_ref == self.r_rel0 {
+            cos_drift
+        } else {
+            cos_to(&self.r_ref)
+        };
         self.metrics
             .orientation
-            .add(t, cos_to(&self.r_rel0), cos_to(&self.r_ref), cos_axis);
+            .add(t, cos_drift, cos_error, cos_axis);
         if cl.any_saturated {
             for (t_sat, &sat) in self.metrics.saturated_time.iter_mut().zip(&cl.saturated) {
                 if sat {

@@ -118,6 +118,9 @@ pub struct OrientationCoords {
     pub r_0_initial: Option<Mat3>,
     /// The eigenvector estimate of λ_min(J Jᵀ), carried from tick to tick (warm start).
     pub min_eigenvector: Vector6<f64>,
+    /// λ_min(J Jᵀ) of the last tick (0 before the first): the shift of the next inverse
+    /// iteration.
+    pub min_eigenvalue: f64,
 }
 
 impl OrientationCoords {
@@ -131,6 +134,7 @@ impl OrientationCoords {
             angle: 0.0,
             r_0_initial: None,
             min_eigenvector: Vector6::new(1.0, 0.9, 0.8, 0.7, 0.6, 0.5),
+            min_eigenvalue: 0.0,
         }
     }
 
@@ -202,21 +206,34 @@ fn column(pc: &PathCoords, oc: &OrientationCoords, j: usize) -> Vector6<f64> {
     Vector6::new(l[0], l[1], l[2], o[0], o[1], o[2])
 }
 
-/// λ_min of a symmetric positive semi-definite 6×6 matrix from its Cholesky factor by inverse
-/// iteration from `x` (the last tick's eigenvector: A changes little from tick to tick), until
-/// the Rayleigh quotient settles to 1e-12 relative (at most 12 steps); an upper bound of λ_min.
-/// `mask` zeroes the padded component of the axis goal (its unit diagonal is not an eigenvalue
-/// of the task). Leaves the eigenvector estimate in `x`.
+/// The fraction of the last tick's λ_min the inverse iteration is shifted by.
+const SHIFT_FRACTION: f64 = 0.9;
+
+/// λ_min of a symmetric positive semi-definite 6×6 matrix by inverse iteration from `x` (the
+/// last tick's eigenvector: A changes little from tick to tick), until the Rayleigh quotient
+/// settles to 1e-12 relative (at most 12 steps); an upper bound of λ_min. The iteration runs on
+/// A − σ₀I with σ₀ = 0.9·λ_min of the last tick (`lambda_prev`) when that matrix is still
+/// positive definite — its Cholesky factor exists exactly when σ₀ < λ_min, so the iteration
+/// still finds λ_min, at the rate (λ_min − σ₀)/(λ₂ − σ₀) instead of λ_min/λ₂ (about 2 steps
+/// instead of 11 on the paper helix) — else on A itself (`chol`). `mask` zeroes the padded
+/// component of the axis goal (its unit diagonal is not an eigenvalue of the task, and is not
+/// shifted). Leaves the eigenvector estimate in `x`.
 fn min_eigenvalue6(
     a: &Matrix6<f64>,
     chol: &Cholesky<f64, U6>,
     mask: &Vector6<f64>,
     x: &mut Vector6<f64>,
+    lambda_prev: f64,
 ) -> f64 {
+    let shift = SHIFT_FRACTION * lambda_prev;
+    let shifted = (shift > 0.0)
+        .then(|| Cholesky::new(a - Matrix6::from_diagonal(&(mask * shift))))
+        .flatten();
+    let factor = shifted.as_ref().unwrap_or(chol);
     let mut lambda = f64::INFINITY;
     for _ in 0..12 {
         let mut y = x.component_mul(mask);
-        chol.solve_mut(&mut y);
+        factor.solve_mut(&mut y);
         let n = y.norm();
         if !(n.is_finite() && n > 0.0) {
             *x = Vector6::new(1.0, 0.9, 0.8, 0.7, 0.6, 0.5);
@@ -250,11 +267,13 @@ pub fn stacked_q_dot_ref_into(
 ) -> KinematicReport {
     let n = pc.l.ncols();
     let e_d = pc.d - d_d;
+    // A = J Jᵀ: rank-1 updates of the lower triangle only, mirrored once.
     let mut a = Matrix6::zeros();
     for j in 0..n {
         let c = column(pc, oc, j);
-        a.ger(1.0, &c, &c, 1.0);
+        a.syger(1.0, &c, &c, 1.0);
     }
+    a.fill_upper_triangle_with_lower_triangle();
     let mut mask = Vector6::repeat(1.0);
     if oc.rows == 2 {
         // The padded row: an identity entry keeps A invertible and leaves the rest untouched.
@@ -271,7 +290,9 @@ pub fn stacked_q_dot_ref_into(
         q_dot_ref.fill(0.0);
         return fail(0.0, 0.0);
     };
-    let sigma_min = min_eigenvalue6(&a, &chol, &mask, &mut oc.min_eigenvector).sqrt();
+    let lambda_min = min_eigenvalue6(&a, &chol, &mask, &mut oc.min_eigenvector, oc.min_eigenvalue);
+    oc.min_eigenvalue = lambda_min;
+    let sigma_min = lambda_min.sqrt();
     let oc = &*oc;
     let mut mu2 = 0.0;
     let mut chol = chol;

@@ -259,10 +259,8 @@ fn axis_error_decays_at_k_o_for_b_and_minus_n() {
 #[test]
 fn sigma_min_of_the_stacked_task_equals_the_svd() {
     let (a, g, c0) = jacobians();
-    let frame = helix_frame(0.3);
     let q = VecN::zeros(N);
     let p = &a * &q + c0;
-    let r = exp(Vec3::new(0.2, 0.1, -0.3));
     for goal in [
         OrientationGoal::Full { r_0: None },
         OrientationGoal::Axis {
@@ -279,15 +277,23 @@ fn sigma_min_of_the_stacked_task_equals_the_svd() {
             2
         };
         let mut st = stage_with(OrientationTask { goal, k_o: 1.0 }, false);
-        st.update(&input(&frame, &p, &a, &r, &g, q.as_slice()));
-        let mut j = nalgebra::DMatrix::zeros(3 + rows, N);
-        j.rows_mut(0, 3).copy_from(&st.coords.l);
-        j.rows_mut(3, rows).copy_from(&st.orient.l_o.rows(0, rows));
-        let svd = j.singular_values().min();
-        let ours = st.report.sigma_min;
-        assert!(
-            (ours - svd).abs() < 1e-9 * svd.max(1.0),
-            "{rows} rows: {ours} vs SVD {svd}"
-        );
+        // Successive ticks (the iteration starts from the last tick's λ_min and eigenvector),
+        // with a sudden drop of the position Jacobian at tick 10 (λ_min falls below the
+        // shift, so the shifted factor does not exist and the iteration falls back to A).
+        for k in 0..20 {
+            let frame = helix_frame(0.3 + 0.01 * k as f64);
+            let r = exp(Vec3::new(0.2, 0.1, -0.3) * (1.0 + 0.05 * k as f64));
+            let a_k = if k >= 10 { &a * 0.05 } else { a.clone() };
+            st.update(&input(&frame, &p, &a_k, &r, &g, q.as_slice()));
+            let mut j = nalgebra::DMatrix::zeros(3 + rows, N);
+            j.rows_mut(0, 3).copy_from(&st.coords.l);
+            j.rows_mut(3, rows).copy_from(&st.orient.l_o.rows(0, rows));
+            let svd = j.singular_values().min();
+            let ours = st.report.sigma_min;
+            assert!(
+                (ours - svd).abs() < 1e-9 * svd.max(1.0),
+                "{rows} rows, tick {k}: {ours} vs SVD {svd}"
+            );
+        }
     }
 }

@@ -770,3 +770,56 @@ fn a_log_of_only_t_and_q_leaves_the_runs_torques_and_k_drawn_and_says_what_it_la
     assert!(!svg.contains("not in:"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// An input that ended before 1 s has no statistics after 1 s: the table says "—" and the
+/// JSON null (not a max of 0 and an RMS of NaN), and the common grid that ends before 1 s gets
+/// no "t ≥ 1 s" difference table.
+#[test]
+fn an_input_that_ended_early_has_no_statistics_after_it_ended() {
+    let dir = scratch("ended-early");
+    for (name, duration) in [("long", "1.5"), ("short", "0.6")] {
+        assert_eq!(
+            frenet(&[
+                "run".into(),
+                s(&paper()),
+                "--duration".into(),
+                duration.into(),
+                "--no-plots".into(),
+                "-q".into(),
+                "--out".into(),
+                s(&dir.join(name)),
+            ])
+            .unwrap(),
+            0
+        );
+    }
+    let cmp = dir.join("cmp");
+    let printed = frenet_printed(&[
+        "compare".into(),
+        s(&dir.join("long")),
+        s(&dir.join("short")),
+        "--overlap-only".into(),
+        "--no-plots".into(),
+        "--out".into(),
+        s(&cmp),
+    ])
+    .unwrap();
+    let short_row = printed
+        .lines()
+        .find(|l| l.starts_with("B ") && !l.starts_with("B = "))
+        .expect("a table row for B");
+    assert!(short_row.contains('—'), "{short_row}");
+    assert!(!short_row.contains("NaN"), "{short_row}");
+    assert!(printed.contains("t ≥ 1 s: no common sample"), "{printed}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(cmp.join("compare.json")).unwrap()).unwrap();
+    let after = &json["inputs"][1]["summary"]["e_d_norm_after_1s"];
+    assert!(
+        after["max_abs"].is_null() && after["rms"].is_null(),
+        "{after}"
+    );
+    assert_eq!(after["samples"], 0);
+    let long_after = &json["inputs"][0]["summary"]["e_d_norm_after_1s"];
+    assert!(long_after["max_abs"].as_f64().unwrap() > 0.0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -424,12 +424,25 @@ fn resample(t: &[f64], y: &[f64], grid: &[f64]) -> Vec<f64> {
         .collect()
 }
 
-/// Max |x| and RMS of x over t ≥ from.
+/// Max |x| and RMS of x over t ≥ from; both null when no sample lies there (an input that
+/// ended before `from`).
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct Stat {
     pub from: f64,
-    pub max_abs: f64,
-    pub rms: f64,
+    pub samples: usize,
+    pub max_abs: Option<f64>,
+    pub rms: Option<f64>,
+}
+
+impl Stat {
+    /// "max" or "RMS" as a table cell: `fmt` of the value scaled by `scale`, "—" for an empty
+    /// window.
+    fn cell(&self, max: bool, scale: f64, fmt: impl Fn(f64) -> String) -> String {
+        match if max { self.max_abs } else { self.rms } {
+            Some(v) => fmt(v * scale),
+            None => "—".into(),
+        }
+    }
 }
 
 fn stats(t: &[f64], x: &[f64]) -> Vec<Stat> {
@@ -446,12 +459,9 @@ fn stats(t: &[f64], x: &[f64]) -> Vec<Stat> {
             }
             Stat {
                 from,
-                max_abs: m,
-                rms: if k > 0 {
-                    (sq / k as f64).sqrt()
-                } else {
-                    f64::NAN
-                },
+                samples: k,
+                max_abs: (k > 0).then_some(m),
+                rms: (k > 0).then(|| (sq / k as f64).sqrt()),
             }
         })
         .collect()
@@ -897,6 +907,14 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     write!(out, "{}", summary_table(&inputs, &rows, n))?;
     for w in [0_usize, AFTER_1S] {
         let from = if w == 0 { 0.0 } else { WINDOWS[w - 1] };
+        if t1 < from {
+            writeln!(out)?;
+            writeln!(
+                out,
+                "t ≥ {from} s: no common sample (the common grid ends at {t1:.3} s)"
+            )?;
+            continue;
+        }
         let mut header = vec![format!("t ≥ {from} s")];
         for k in 0..count {
             header.push(format!("{} max", letter(k)));
@@ -912,7 +930,7 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
                 continue;
             }
             let cell = |st: &Option<Vec<Stat>>, max: bool| match st {
-                Some(v) => format!("{:.4e}", if max { v[w].max_abs } else { v[w].rms }),
+                Some(v) => v[w].cell(max, 1.0, |x| format!("{x:.4e}")),
                 None => "—".into(),
             };
             let mut r = vec![s.name.clone()];
@@ -972,8 +990,8 @@ fn summary_table(inputs: &[Input], rows: &[Row], n: usize) -> String {
             format!("{} {}", letter(k), inp.label),
             format!("{:.4}", r.peak_e_d_norm * 1e3),
             format!("{:.3}", r.peak_time),
-            format!("{:.4}", r.e_d_norm_after_1s.max_abs * 1e3),
-            format!("{:.4}", r.e_d_norm_after_1s.rms * 1e3),
+            r.e_d_norm_after_1s.cell(true, 1e3, |x| format!("{x:.4}")),
+            r.e_d_norm_after_1s.cell(false, 1e3, |x| format!("{x:.4}")),
             bands,
             u_max,
             r.u_squared_integral

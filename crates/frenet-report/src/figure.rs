@@ -8,6 +8,7 @@ use plotters::prelude::*;
 use crate::PlotError;
 use crate::envelope::{Column, columns_of};
 use crate::font::{FAMILY, ensure_registered};
+use crate::ticks::{MAX_TICKS, tick_label};
 
 /// How a series is drawn. The paper: experiment solid, simulation dashed, desired dotted.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -221,19 +222,13 @@ impl Figure {
             .x_label_area_size(36)
             .y_label_area_size(80)
             .build_cartesian_2d(x0..x1, y0..y1)?;
-        let tiny = 1e-9 * y0.abs().max(y1.abs());
         chart
             .configure_mesh()
             .x_desc(&self.x_label)
             .y_desc(&panel.y_label)
-            // Three significant digits, and 0 rather than "-0.0".
-            .y_label_formatter(&|v| {
-                if v.abs() <= tiny {
-                    "0".into()
-                } else {
-                    crate::sweep_plots::significant(*v)
-                }
-            })
+            // Three significant digits or more, so that adjacent ticks differ; 0, not "-0.0".
+            .y_labels(MAX_TICKS)
+            .y_label_formatter(&|v| tick_label(*v, y0, y1, MAX_TICKS))
             .label_style((FAMILY, 13))
             .axis_desc_style((FAMILY, 14))
             .light_line_style(RGBColor(235, 235, 235))

@@ -2,9 +2,11 @@
 
 use std::path::Path;
 
-use crate::joint_groups::JointGroup;
+use crate::joint_groups::JointAxes;
 use crate::table::Table;
-use frenet_report::{Band, Figure, LineStyle, Panel, Path3d, Path3dSeries, PlotError, Series};
+use frenet_report::{
+    Band, Figure, LineStyle, Marker, Panel, Path3d, Path3dSeries, PlotError, Series,
+};
 
 /// One named run for overlay figures (a single run for `frenet run`).
 pub struct RunSeries<'a> {
@@ -13,6 +15,9 @@ pub struct RunSeries<'a> {
     pub style: LineStyle,
     /// Index into frenet_report's palette.
     pub color: usize,
+    /// When the run ended before its duration: the time [s] and the termination's name
+    /// (`diverged`, `joint-limit`, …), marked on every time axis.
+    pub ended_early: Option<(f64, &'a str)>,
 }
 
 fn col(rec: &Table, name: &str) -> Vec<f64> {
@@ -37,7 +42,7 @@ pub fn missing_note(runs: &[RunSeries<'_>], names: &[String]) -> String {
 fn joint_panels(
     runs: &[RunSeries<'_>],
     prefix: &str,
-    unit: &str,
+    unit: &dyn Fn(usize) -> String,
     joints: std::ops::Range<usize>,
     band: Option<&dyn Fn(usize) -> f64>,
 ) -> Vec<Panel> {
@@ -48,7 +53,7 @@ fn joint_panels(
                 i + 1,
                 missing_note(runs, &[format!("{prefix}{}", i + 1)])
             ),
-            y_label: unit.to_string(),
+            y_label: unit(i),
             // An input without the column (a log without torques) is left out, not drawn empty.
             series: runs
                 .iter()
@@ -77,12 +82,12 @@ fn joint_panels(
 
 /// Writes every figure of a run (or of overlaid runs) into `dir`. `bound(i)` is 2λ/K_d,i;
 /// `zoom_from` [s] starts the zoomed e_d figure; the ė_q, q and u figures are drawn per joint
-/// group ([`crate::joint_groups`]), q against `q_limits`. Returns the stems written.
+/// group of `joints` ([`crate::joint_groups`]), q against its limits, each panel in its
+/// joint's units. Returns the stems written.
 pub fn write_all(
     dir: &Path,
     runs: &[RunSeries<'_>],
-    groups: &[JointGroup],
-    q_limits: &[Option<(f64, f64)>],
+    joints: &JointAxes,
     bound: &dyn Fn(usize) -> f64,
     lambda: f64,
     zoom_from: f64,
@@ -92,6 +97,22 @@ pub fn write_all(
     let first = runs[0].rec;
     let t = col(first, "t");
     let t_end = t.last().copied().unwrap_or(0.0);
+    // Where a run ended early: a marker on every time axis, named by the termination.
+    let markers: Vec<Marker> = runs
+        .iter()
+        .filter_map(|r| {
+            r.ended_early.map(|(time, name)| Marker {
+                x: time,
+                label: if runs.len() == 1 {
+                    format!("ended early: {name} at t = {time:.3} s")
+                } else {
+                    format!("{} ended early: {name} at t = {time:.3} s", r.label)
+                },
+                // A single run's marker in vermilion, apart from its blue traces.
+                color: if runs.len() == 1 { 1 } else { r.color },
+            })
+        })
+        .collect();
 
     // Fig. 6: the path in 3D.
     let points = |rec: &Table, a: &str, b: &str, c: &str| -> Vec<[f64; 3]> {
@@ -117,13 +138,41 @@ pub fn write_all(
         style: LineStyle::Dotted,
         color: 6,
     });
+    // The second view: the start, zoomed, where the paths separate.
+    let inset = initial_deviation(first).map(|(t_w, peak)| {
+        let until = |rec: &Table, p: &[[f64; 3]]| -> Vec<[f64; 3]> {
+            let n = col(rec, "t").iter().take_while(|&&t| t <= t_w).count();
+            p[..n.min(p.len())].to_vec()
+        };
+        let zoomed = runs
+            .iter()
+            .zip(&series)
+            .map(|(r, s)| (r.rec, s))
+            .chain(std::iter::once((first, &series[runs.len()])))
+            .map(|(rec, s)| Path3dSeries {
+                points: until(rec, &s.points),
+                ..s.clone()
+            })
+            .collect();
+        Box::new(Path3d {
+            title: format!(
+                "The start zoomed: t ≤ {t_w:.3} s (○), peak ‖e_d‖ {:.2} mm",
+                peak * 1e3
+            ),
+            series: zoomed,
+            inset: None,
+        })
+    });
+    let ended = markers
+        .iter()
+        .map(|m| format!("; {}", m.label))
+        .collect::<String>();
     jobs.push((
         "path_3d".into(),
         Job::Path(Path3d {
-            title:
-                "Path in the base frame [m], equal scales, z up: desired vs performed (● start, ○ end)"
-                    .into(),
+            title: format!("Path in the base frame, equal scales, z up (● start, ○ end){ended}"),
             series,
+            inset,
         }),
     ));
 
@@ -154,6 +203,7 @@ pub fn write_all(
             })
             .collect(),
         x_range,
+        markers: markers.clone(),
     };
     jobs.push((
         "e_d".into(),
@@ -170,8 +220,8 @@ pub fn write_all(
     }
 
     // Figs. 8–9: ė_q per joint group (the Gen3: large 1–4, small 5–7) with ±2λ/K_d.
-    for g in groups {
-        let (name, joints) = (g.name.as_str(), g.range.clone());
+    for g in &joints.groups {
+        let (name, axes, joints) = (g.name.as_str(), joints, g.range.clone());
         if joints.is_empty() {
             continue;
         }
@@ -182,16 +232,17 @@ pub fn write_all(
             panels: joint_panels(
                 runs,
                 "e_q_dot",
-                "[rad/s]",
+                &|i| axes.unit(i, "rad/s", "m/s"),
                 joints.clone(),
                 bound(0).is_finite().then_some(bound),
             ),
             x_range,
+            markers: markers.clone(),
         };
         jobs.push((
             format!("e_q_dot_{name}"),
             Job::Figure(e_q_dot(
-                format!("Velocity profile following errors ė_q, {name} joints [rad/s]"),
+                format!("Velocity profile following errors ė_q, {name} joints"),
                 None,
             )),
         ));
@@ -201,16 +252,22 @@ pub fn write_all(
                 format!("e_q_dot_{name}_zoom"),
                 Job::Figure(e_q_dot(
                     format!(
-                        "Velocity profile following errors ė_q, {name} joints [rad/s], after t = {zoom_from} s"
+                        "Velocity profile following errors ė_q, {name} joints, after t = {zoom_from} s"
                     ),
                     Some((zoom_from, t_end)),
                 )),
             ));
         }
         // q against the joint limits (drawn as the band where the model gives them).
-        let mut q_panels = joint_panels(runs, "q", "[rad or m]", joints.clone(), None);
+        let mut q_panels = joint_panels(
+            runs,
+            "q",
+            &|i| axes.unit(i, "rad", "m"),
+            joints.clone(),
+            None,
+        );
         for (p, i) in q_panels.iter_mut().zip(joints.clone()) {
-            if let Some(Some((lo, hi))) = q_limits.get(i) {
+            if let Some(Some((lo, hi))) = axes.q_limits.get(i) {
                 p.band = Some(Band {
                     label: format!("limits [{lo:.3}, {hi:.3}]"),
                     lower: *lo,
@@ -225,6 +282,7 @@ pub fn write_all(
                 x_label: "t [s]".into(),
                 panels: q_panels,
                 x_range: None,
+                markers: markers.clone(),
             }),
         ));
         // Figs. 10–11: torques, of the runs that have them; none at all: no figure.
@@ -236,7 +294,13 @@ pub fn write_all(
             continue;
         }
         // Where the applied torque differs from the commanded (saturation, an actuator model): both.
-        let mut u_panels = joint_panels(runs, "u", "[N·m]", joints.clone(), None);
+        let mut u_panels = joint_panels(
+            runs,
+            "u",
+            &|i| axes.unit(i, "N·m", "N"),
+            joints.clone(),
+            None,
+        );
         let saturated = |r: &RunSeries<'_>, i: usize| match (
             r.rec.get(&format!("u{}", i + 1)),
             r.rec.get(&format!("u_applied{}", i + 1)),
@@ -251,8 +315,17 @@ pub fn write_all(
                     s.label = format!("commanded {}", s.label);
                 }
                 for r in runs.iter().filter(|r| saturated(r, i)) {
+                    let note = applied_note(
+                        &col(r.rec, "t"),
+                        &col(r.rec, &format!("u{}", i + 1)),
+                        &col(r.rec, &format!("u_applied{}", i + 1)),
+                    );
                     p.series.push(Series {
-                        label: format!("applied {}", r.label),
+                        label: if runs.len() == 1 {
+                            format!("applied ({note})")
+                        } else {
+                            format!("applied {} ({note})", r.label)
+                        },
                         x: col(r.rec, "t"),
                         y: col(r.rec, &format!("u_applied{}", i + 1)),
                         style: LineStyle::Dotted,
@@ -265,13 +338,14 @@ pub fn write_all(
             format!("u_{name}"),
             Job::Figure(Figure {
                 title: if any_saturated {
-                    format!("Control torques u, {name} joints [N·m]: commanded and applied")
+                    format!("Control torques u, {name} joints: commanded and applied")
                 } else {
-                    format!("Control torques u, {name} joints [N·m]")
+                    format!("Control torques u, {name} joints")
                 },
                 x_label: "t [s]".into(),
                 panels: u_panels,
                 x_range: None,
+                markers: markers.clone(),
             }),
         ));
     }
@@ -314,6 +388,7 @@ pub fn write_all(
                 x_label: "t [s]".into(),
                 panels,
                 x_range: None,
+                markers: markers.clone(),
             }),
         ));
     }
@@ -334,6 +409,7 @@ pub fn write_all(
                 x_label: "t [s]".into(),
                 panels,
                 x_range: None,
+                markers: markers.clone(),
             }),
         ));
     }
@@ -369,6 +445,7 @@ pub fn write_all(
                 x_label: "t [s]".into(),
                 panels,
                 x_range: None,
+                markers: markers.clone(),
             }),
         ));
     }
@@ -380,6 +457,87 @@ pub fn write_all(
         })
         .collect::<Result<Vec<()>, PlotError>>()?;
     Ok(jobs.into_iter().map(|(stem, _)| stem).collect())
+}
+
+/// The initial deviation of a run: the time its ‖e_d‖ has first fallen to a quarter of its
+/// peak after it, and the peak [m]; None when that is not within the first half of the run
+/// (no initial transient to zoom on) or the run has no e_d.
+fn initial_deviation(rec: &Table) -> Option<(f64, f64)> {
+    let t = rec.get("t")?;
+    let e = rec.get("e_d_norm")?;
+    let (k_peak, peak) = e
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.is_finite())
+        .max_by(|a, b| a.1.total_cmp(b.1))?;
+    let k_w = (k_peak..e.len()).find(|&k| e[k] <= 0.25 * peak)?;
+    let (t0, t1) = (*t.first()?, *t.last()?);
+    (*peak > 0.0 && k_w > 0 && t[k_w] - t0 <= 0.5 * (t1 - t0)).then_some((t[k_w], *peak))
+}
+
+/// How the applied torque `a` came from the commanded `u`, read from the samples (the figure
+/// writer does not know the actuator model): delayed by a whole number of samples (sampled
+/// control with `delay_periods`, recorded every period: a[k] = u[k − d] exactly), limited
+/// where it is smaller in magnitude with the same sign, or, when neither explains every
+/// sample, "after the actuator model".
+pub fn applied_note(t: &[f64], u: &[f64], a: &[f64]) -> String {
+    let n = u.len().min(a.len()).min(t.len());
+    // Equal, or limited: same sign, smaller magnitude.
+    let explains = |k: usize, d: usize| {
+        let (u, a) = (u[k - d], a[k]);
+        a == u || (a.abs() < u.abs() && a * u >= 0.0)
+    };
+    let exact = |d: usize| (d..n).filter(|&k| a[k] == u[k - d]).count();
+    let Some(d) = (0..=10.min(n.saturating_sub(2))).max_by_key(|&d| (exact(d), usize::MAX - d))
+    else {
+        return "after the actuator model".into();
+    };
+    let all_exact = exact(d) == n - d;
+    let all_explained = (d..n).all(|k| explains(k, d));
+    let delay_ms = (t[d] - t[0]) * 1e3;
+    match (d, all_exact, all_explained) {
+        (0, _, true) => "limited".into(),
+        (_, true, _) => format!("commanded delayed {}", ms(delay_ms)),
+        (_, false, true) => format!("commanded delayed {}, limited", ms(delay_ms)),
+        _ => "after the actuator model".into(),
+    }
+}
+
+/// A duration in ms, 3 significant digits without trailing zeros.
+fn ms(v: f64) -> String {
+    let s = crate::numfmt::significant(v, 3);
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        &s
+    };
+    format!("{s} ms")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::applied_note;
+
+    #[test]
+    fn the_applied_torque_is_named_by_what_the_samples_show() {
+        let t: Vec<f64> = (0..50).map(|k| k as f64 * 1e-3).collect();
+        let u: Vec<f64> = t.iter().map(|t| 20.0 * (40.0 * t).sin() + 3.0).collect();
+        // One period late, zero before the first command arrives (frenet-sim's DelayLine).
+        let delayed: Vec<f64> = (0..50)
+            .map(|k| if k == 0 { 0.0 } else { u[k - 1] })
+            .collect();
+        assert_eq!(applied_note(&t, &u, &delayed), "commanded delayed 1 ms");
+        let limited: Vec<f64> = u.iter().map(|u| u.clamp(-9.0, 9.0)).collect();
+        assert_eq!(applied_note(&t, &u, &limited), "limited");
+        let both: Vec<f64> = delayed.iter().map(|u| u.clamp(-9.0, 9.0)).collect();
+        assert_eq!(
+            applied_note(&t, &u, &both),
+            "commanded delayed 1 ms, limited"
+        );
+        // Neither delayed nor limited (an amplified torque): said so, not guessed.
+        let other: Vec<f64> = u.iter().map(|u| 1.1 * u).collect();
+        assert_eq!(applied_note(&t, &u, &other), "after the actuator model");
+    }
 }
 
 /// One figure to draw.

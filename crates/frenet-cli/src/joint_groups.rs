@@ -76,6 +76,45 @@ pub fn q_limits(joints: &[JointInfo]) -> Vec<Option<(f64, f64)>> {
     joints.iter().map(|j| j.lower.zip(j.upper)).collect()
 }
 
+/// What the figures know of the joints: the groups drawn together, the position limits and
+/// whether each joint rotates (its units: rad or m, N·m or N).
+#[derive(Clone, Debug, Default)]
+pub struct JointAxes {
+    pub groups: Vec<JointGroup>,
+    /// Per joint; empty when the model is not known.
+    pub q_limits: Vec<Option<(f64, f64)>>,
+    /// Per joint; empty when the model is not known.
+    pub rotational: Vec<bool>,
+}
+
+impl JointAxes {
+    /// From the model's joints.
+    pub fn of_model(joints: &[JointInfo]) -> Self {
+        JointAxes {
+            groups: joint_groups(joints),
+            q_limits: q_limits(joints),
+            rotational: joints.iter().map(|j| j.kind.is_rotational()).collect(),
+        }
+    }
+
+    /// `n` joints of a model not known: pages of [`MAX_PER_FIGURE`], no limits, either unit.
+    pub fn unrated(n: usize) -> Self {
+        JointAxes {
+            groups: unrated(n),
+            ..Default::default()
+        }
+    }
+
+    /// Joint i's unit, `[rotational]` or `[translational]` from its kind, both when unknown.
+    pub fn unit(&self, i: usize, rotational: &str, translational: &str) -> String {
+        match self.rotational.get(i) {
+            Some(true) => format!("[{rotational}]"),
+            Some(false) => format!("[{translational}]"),
+            None => format!("[{rotational} or {translational}]"),
+        }
+    }
+}
+
 /// Runs of consecutive joints whose effort limits stay within a factor 2 of each other.
 fn by_effort(effort: &[Option<f64>]) -> Vec<std::ops::Range<usize>> {
     // Each run with the (smallest, largest) limit in it, None for joints without one.
@@ -119,6 +158,21 @@ mod tests {
             names(&joint_groups(m.joints())),
             [("large".into(), 0..4), ("small".into(), 4..7)]
         );
+    }
+
+    #[test]
+    fn units_follow_the_joint_kinds() {
+        let gen3 = frenet_robot::Model::builtin("kinova-gen3").unwrap();
+        let a = JointAxes::of_model(gen3.joints());
+        assert_eq!(a.unit(6, "rad", "m"), "[rad]");
+        let mut prismatic = gen3.joints()[..2].to_vec();
+        prismatic[1].kind = frenet_robot::JointKind::Prismatic;
+        let a = JointAxes::of_model(&prismatic);
+        assert_eq!(
+            (a.unit(0, "N·m", "N"), a.unit(1, "N·m", "N")),
+            ("[N·m]".into(), "[N]".into())
+        );
+        assert_eq!(JointAxes::unrated(3).unit(2, "rad", "m"), "[rad or m]");
     }
 
     #[test]

@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use crate::PlotError;
@@ -82,6 +83,15 @@ pub struct Band {
     pub upper: f64,
 }
 
+/// A vertical line across every panel at `x`, labelled (e.g. the time a run ended early).
+#[derive(Clone, Debug)]
+pub struct Marker {
+    pub x: f64,
+    pub label: String,
+    /// Index into the palette.
+    pub color: usize,
+}
+
 /// One panel of a figure.
 #[derive(Clone, Debug)]
 pub struct Panel {
@@ -101,6 +111,8 @@ pub struct Figure {
     pub panels: Vec<Panel>,
     /// Restrict x to this range (for zooms); full range when None.
     pub x_range: Option<(f64, f64)>,
+    /// Vertical markers drawn in every panel (those inside the x range).
+    pub markers: Vec<Marker>,
 }
 
 /// The palette (colour-blind friendly, Okabe–Ito).
@@ -175,18 +187,26 @@ impl Figure {
     }
 
     fn x_bounds(&self) -> (f64, f64) {
-        if let Some(r) = self.x_range {
-            return r;
-        }
-        let mut lo = f64::INFINITY;
-        let mut hi = f64::NEG_INFINITY;
-        for s in self.panels.iter().flat_map(|p| &p.series) {
-            for &x in &s.x {
-                lo = lo.min(x);
-                hi = hi.max(x);
+        let (lo, mut hi) = self.x_range.unwrap_or_else(|| {
+            let mut lo = f64::INFINITY;
+            let mut hi = f64::NEG_INFINITY;
+            for s in self.panels.iter().flat_map(|p| &p.series) {
+                for &x in &s.x {
+                    lo = lo.min(x);
+                    hi = hi.max(x);
+                }
+            }
+            finite_range(lo, hi)
+        });
+        // A marker at the last sample (where a run ended) is drawn a little inside the frame,
+        // not on it.
+        let room = 0.02 * (hi - lo);
+        for m in &self.markers {
+            if m.x >= lo && m.x <= hi && hi - m.x < room {
+                hi = m.x + room;
             }
         }
-        finite_range(lo, hi)
+        (lo, hi)
     }
 
     fn draw_panel<DB: DrawingBackend>(
@@ -219,6 +239,8 @@ impl Figure {
         let mut chart = ChartBuilder::on(area)
             .caption(&panel.title, (FAMILY, 16))
             .margin(8)
+            // Room for half the last x tick label, centred on the right edge.
+            .margin_right(24)
             .x_label_area_size(36)
             .y_label_area_size(80)
             .build_cartesian_2d(x0..x1, y0..y1)?;
@@ -329,6 +351,9 @@ impl Figure {
                 }
             }
         }
+        for m in self.markers.iter().filter(|m| m.x >= x0 && m.x <= x1) {
+            draw_marker(&chart, m, (x0, x1), &plot)?;
+        }
         chart
             .configure_series_labels()
             .label_font((FAMILY, 13))
@@ -338,6 +363,42 @@ impl Figure {
             .draw()?;
         Ok(plot)
     }
+}
+
+/// A marker: a dashed vertical line over the plot's height, its label on a white box to the
+/// line's left at the bottom (clear of the legend, upper right).
+fn draw_marker<DB: DrawingBackend>(
+    chart: &ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    m: &Marker,
+    (x0, x1): (f64, f64),
+    plot: &PixelArea,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    let color = PALETTE[m.color % PALETTE.len()];
+    let area = chart.plotting_area().strip_coord_spec();
+    let (w, h) = (plot.0.end - plot.0.start, plot.1.end - plot.1.start);
+    let px = ((m.x - x0) / (x1 - x0) * f64::from(w - 1)).round() as i32;
+    for y in (0..h).step_by(11) {
+        area.draw(&PathElement::new(
+            [(px, y), (px, (y + 7).min(h - 1))],
+            color.stroke_width(2),
+        ))?;
+    }
+    let style = TextStyle::from((FAMILY, 13)).color(&color);
+    let (tw, th) = area.estimate_text_size(&m.label, &style)?;
+    let (tw, th) = (tw as i32, th as i32);
+    // Left of the line if it fits, else right of it.
+    let left = if px - 6 - tw >= 2 {
+        px - 6 - tw
+    } else {
+        px + 6
+    };
+    let top = h - 6 - th;
+    area.draw(&Rectangle::new(
+        [(left - 3, top - 2), (left + tw + 3, top + th + 2)],
+        WHITE.mix(0.85).filled(),
+    ))?;
+    area.draw(&Text::new(m.label.clone(), (left, top), style))?;
+    Ok(())
 }
 
 /// A series' pixel columns (with the plot width they were computed for), once per figure.

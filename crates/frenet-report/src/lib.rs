@@ -12,7 +12,7 @@ pub mod sweep_plots;
 pub mod ticks;
 pub mod write_both;
 
-pub use figure::{Band, Figure, LineStyle, Panel, PixelArea, Series, overlay_style};
+pub use figure::{Band, Figure, LineStyle, Marker, Panel, PixelArea, Series, overlay_style};
 pub use path3d::{Path3d, Path3dSeries};
 pub use sweep_plots::{Heatmap, Histogram, Scatter, ScatterGroup};
 

@@ -15,7 +15,11 @@ pub fn tick_label(v: f64, lo: f64, hi: f64, max_ticks: usize) -> String {
     let step = (hi - lo).abs() / max_ticks.max(1) as f64;
     let tiny = (1e-9 * lo.abs().max(hi.abs())).max(1e-6 * step);
     if v.abs() <= tiny || !v.is_finite() {
-        return if v.is_finite() { "0".into() } else { v.to_string() };
+        return if v.is_finite() {
+            "0".into()
+        } else {
+            v.to_string()
+        };
     }
     if !step.is_finite() || step <= 0.0 {
         return crate::sweep_plots::significant(v);
@@ -49,7 +53,10 @@ mod tests {
     fn assert_distinct(lo: f64, hi: f64) {
         let t = ticks(lo, hi, MAX_TICKS);
         assert!(t.len() >= 2, "{lo}..{hi}: {t:?}");
-        let labels: Vec<String> = t.iter().map(|&v| tick_label(v, lo, hi, MAX_TICKS)).collect();
+        let labels: Vec<String> = t
+            .iter()
+            .map(|&v| tick_label(v, lo, hi, MAX_TICKS))
+            .collect();
         for w in labels.windows(2) {
             assert_ne!(w[0], w[1], "{lo}..{hi}: {labels:?}");
         }
@@ -80,7 +87,13 @@ mod tests {
         assert_eq!(tick_label(2.5e-5, 0.0, 1e-4, MAX_TICKS), "2.50e-5");
         assert_eq!(tick_label(-1e-17, -1.0, 1.0, MAX_TICKS), "0");
         assert_eq!(tick_label(-0.0, -1.0, 1.0, MAX_TICKS), "0");
-        for (lo, hi) in [(0.0, 1.0), (-3.0, 7.0), (-0.2, 0.15), (0.0, 30.0), (1e-5, 3e-4)] {
+        for (lo, hi) in [
+            (0.0, 1.0),
+            (-3.0, 7.0),
+            (-0.2, 0.15),
+            (0.0, 30.0),
+            (1e-5, 3e-4),
+        ] {
             assert_distinct(lo, hi);
         }
     }

@@ -39,6 +39,7 @@ fn figure(style: LineStyle, y_range: Option<(f64, f64)>) -> Figure {
             y_range,
         }],
         x_range: Some((1.0, 30.0)),
+        markers: Vec::new(),
     }
 }
 

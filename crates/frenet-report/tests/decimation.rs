@@ -128,6 +128,7 @@ fn a_one_sample_spike_is_drawn_at_its_height() {
             y_range: None,
         }],
         x_range: None,
+        markers: Vec::new(),
     };
     let (rgb, areas) = fig.render_rgb().unwrap();
     let (w, _) = fig.size();

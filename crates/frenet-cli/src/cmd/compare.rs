@@ -60,6 +60,9 @@ struct Input {
     u_squared_integral: Option<f64>,
     /// How the run ended (summary.json `termination.kind`), "log" for a robot log.
     termination: String,
+    /// The time a run ended before its duration (summary.json `termination.time`, the kind
+    /// not `completed`), marked on the figures' time axes.
+    ended_at: Option<f64>,
 }
 
 /// The column `t` of an input: present, at least 2 rows, strictly increasing.
@@ -137,6 +140,9 @@ fn load_run_dir(dir: &Path) -> anyhow::Result<Input> {
             .as_str()
             .unwrap_or("unknown")
             .to_string(),
+        ended_at: json["termination"]["time"]
+            .as_f64()
+            .filter(|_| json["termination"]["kind"] != "completed"),
         label: sc["name"].as_str().unwrap_or("run").to_string(),
         source: dir.display().to_string(),
         robot: sc["robot"].as_str().map(str::to_string),
@@ -163,6 +169,7 @@ fn load_log(file: &Path, scenario: Option<&Scenario>) -> anyhow::Result<Input> {
         e_q_dot_bands: r.e_q_dot_bands,
         u_squared_integral: r.u_squared_integral,
         termination: "log".into(),
+        ended_at: None,
         label: file
             .file_stem()
             .map(|s| s.to_string_lossy().into_owned())
@@ -865,6 +872,7 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
                 rec,
                 style,
                 color,
+                ended_early: i.ended_at.map(|t| (t, i.termination.as_str())),
             })
             .collect();
         // Joint groups from the scenario's model, else from A's built-in robot; a URDF run
@@ -875,16 +883,13 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
                 .as_deref()
                 .and_then(|r| frenet_robot::Model::builtin(r).ok()),
         };
-        let groups = match &model {
-            Some(m) if m.joints().len() == n => crate::joint_groups::joint_groups(m.joints()),
-            _ => crate::joint_groups::unrated(n),
+        let joints = match &model {
+            Some(m) if m.joints().len() == n => {
+                crate::joint_groups::JointAxes::of_model(m.joints())
+            }
+            _ => crate::joint_groups::JointAxes::unrated(n),
         };
-        let limits = model
-            .as_ref()
-            .filter(|m| m.joints().len() == n)
-            .map(|m| crate::joint_groups::q_limits(m.joints()))
-            .unwrap_or_default();
-        figures::write_all(staged.path(), &runs, &groups, &limits, &bound, lambda, 1.0)?;
+        figures::write_all(staged.path(), &runs, &joints, &bound, lambda, 1.0)?;
     }
     let final_dir = staged.commit()?;
 

@@ -163,10 +163,11 @@ pub fn write_results(
             rec: &table,
             style: LineStyle::Solid,
             color: 0,
+            ended_early: (!result.termination.is_completed())
+                .then(|| (result.termination.time, result.termination.kind.as_str())),
         }];
-        let groups = crate::joint_groups::joint_groups(scenario.model().joints());
-        let limits = crate::joint_groups::q_limits(scenario.model().joints());
-        figures::write_all(dir, &runs, &groups, &limits, &bound, lambda, 1.0)?;
+        let joints = crate::joint_groups::JointAxes::of_model(scenario.model().joints());
+        figures::write_all(dir, &runs, &joints, &bound, lambda, 1.0)?;
     }
     Ok(())
 }

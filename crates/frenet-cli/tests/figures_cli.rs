@@ -1,10 +1,11 @@
 //! The figure set of `frenet run`: the applied torque drawn where it differs from the commanded
-//! (torque limits and an actuator model), and only there.
+//! (torque limits and an actuator model), and only there; an early termination marked on every
+//! time axis, and only then.
 
 use clap::Parser;
 use frenet_cli::{Cli, run};
 
-fn frenet_run(scenario: &str, out: &std::path::Path) {
+fn frenet_run(scenario: &str, out: &std::path::Path, set: &[&str]) -> i32 {
     let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios")
         .join(scenario);
@@ -18,22 +19,82 @@ fn frenet_run(scenario: &str, out: &std::path::Path) {
         "0.3",
         "-q",
     ];
-    let cli = Cli::try_parse_from(args).unwrap();
-    assert_eq!(run(cli, &mut Vec::new()).unwrap(), 0);
+    let sets = set.iter().flat_map(|s| ["--set", s]);
+    let cli = Cli::try_parse_from(args.into_iter().chain(sets)).unwrap();
+    run(cli, &mut Vec::new()).unwrap() as i32
 }
 
 #[test]
 fn applied_torque_is_drawn_only_where_it_differs_from_the_commanded() {
     let dir = std::env::temp_dir().join(format!("frenet-figures-cli-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    frenet_run("paper-experiment-like.toml", &dir.join("exp"));
-    frenet_run("paper-helix.toml", &dir.join("ideal"));
+    assert_eq!(
+        frenet_run("paper-experiment-like.toml", &dir.join("exp"), &[]),
+        0
+    );
+    assert_eq!(frenet_run("paper-helix.toml", &dir.join("ideal"), &[]), 0);
     let svg = |run: &str| std::fs::read_to_string(dir.join(run).join("u_large.svg")).unwrap();
-    // One "applied" legend entry per panel plus the title.
+    // One "applied" legend entry per panel plus the title, saying what the samples show: the
+    // scenario's one-period (1 ms) delay, no saturation.
     assert_eq!(svg("exp").matches("applied").count(), 5);
+    assert_eq!(svg("exp").matches("commanded delayed 1 ms)").count(), 4);
     assert_eq!(svg("ideal").matches("applied").count(), 0);
     for f in ["q_large.png", "q_small.png", "progress.png"] {
         assert!(dir.join("ideal").join(f).is_file(), "{f}");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The time-series figures of a run directory (all but the 3D path), as SVG text.
+fn time_series_svgs(dir: &std::path::Path) -> Vec<(String, String)> {
+    let mut v: Vec<(String, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+        .filter(|p| !p.ends_with("path_3d.svg"))
+        .map(|p| {
+            let text = std::fs::read_to_string(&p).unwrap();
+            (p.file_name().unwrap().to_string_lossy().into_owned(), text)
+        })
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn an_early_termination_is_marked_on_every_time_axis_and_only_then() {
+    let dir = std::env::temp_dir().join(format!("frenet-figures-end-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    // |q̇2| passes 0.5 rad/s at t = 0.027 s on the paper case: `diverged` (exit code 3).
+    let code = frenet_run(
+        "paper-helix.toml",
+        &dir.join("early"),
+        &["simulation.limits.max_q_dot=0.5"],
+    );
+    assert_eq!(code, 3);
+    let summary = std::fs::read_to_string(dir.join("early/summary.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&summary).unwrap();
+    assert_eq!(json["termination"]["kind"], "diverged");
+    let label = format!(
+        "ended early: diverged at t = {:.3} s",
+        json["termination"]["time"].as_f64().unwrap()
+    );
+    let early = time_series_svgs(&dir.join("early"));
+    assert!(early.len() >= 8, "{}", early.len());
+    for (name, svg) in &early {
+        // One label per panel, as many as the panels' x axis names.
+        let panels = svg.matches("t [s]").count();
+        assert!(panels >= 1, "{name}");
+        assert_eq!(
+            svg.matches(label.as_str()).count(),
+            panels,
+            "{name}: {label}"
+        );
+    }
+    // The same run with its limit not reached: no marker anywhere.
+    assert_eq!(frenet_run("paper-helix.toml", &dir.join("whole"), &[]), 0);
+    for (name, svg) in time_series_svgs(&dir.join("whole")) {
+        assert!(!svg.contains("ended early"), "{name}");
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

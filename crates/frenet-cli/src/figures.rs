@@ -320,12 +320,19 @@ pub fn write_all(
                         &col(r.rec, &format!("u{}", i + 1)),
                         &col(r.rec, &format!("u_applied{}", i + 1)),
                     );
+                    let who = if runs.len() == 1 {
+                        String::new()
+                    } else {
+                        format!(" {}", r.label)
+                    };
+                    // Only late by whole periods: at the figure's scale the same curve, said
+                    // in the title rather than drawn over the commanded one.
+                    if let Applied::Delayed(_) = note {
+                        p.title = format!("{}; applied{who} = {note} (not drawn)", p.title);
+                        continue;
+                    }
                     p.series.push(Series {
-                        label: if runs.len() == 1 {
-                            format!("applied ({note})")
-                        } else {
-                            format!("applied {} ({note})", r.label)
-                        },
+                        label: format!("applied{who} ({note})"),
                         x: col(r.rec, "t"),
                         y: col(r.rec, &format!("u_applied{}", i + 1)),
                         style: LineStyle::Dotted,
@@ -480,7 +487,7 @@ fn initial_deviation(rec: &Table) -> Option<(f64, f64)> {
 /// control with `delay_periods`, recorded every period: a[k] = u[k − d] exactly), limited
 /// where it is smaller in magnitude with the same sign, or, when neither explains every
 /// sample, "after the actuator model".
-pub fn applied_note(t: &[f64], u: &[f64], a: &[f64]) -> String {
+pub fn applied_note(t: &[f64], u: &[f64], a: &[f64]) -> Applied {
     let n = u.len().min(a.len()).min(t.len());
     // Equal, or limited: same sign, smaller magnitude.
     let explains = |k: usize, d: usize| {
@@ -490,16 +497,36 @@ pub fn applied_note(t: &[f64], u: &[f64], a: &[f64]) -> String {
     let exact = |d: usize| (d..n).filter(|&k| a[k] == u[k - d]).count();
     let Some(d) = (0..=10.min(n.saturating_sub(2))).max_by_key(|&d| (exact(d), usize::MAX - d))
     else {
-        return "after the actuator model".into();
+        return Applied::Other;
     };
     let all_exact = exact(d) == n - d;
     let all_explained = (d..n).all(|k| explains(k, d));
     let delay_ms = (t[d] - t[0]) * 1e3;
     match (d, all_exact, all_explained) {
-        (0, _, true) => "limited".into(),
-        (_, true, _) => format!("commanded delayed {}", ms(delay_ms)),
-        (_, false, true) => format!("commanded delayed {}, limited", ms(delay_ms)),
-        _ => "after the actuator model".into(),
+        (0, _, true) => Applied::Limited,
+        (_, true, _) => Applied::Delayed(delay_ms),
+        (_, false, true) => Applied::DelayedLimited(delay_ms),
+        _ => Applied::Other,
+    }
+}
+
+/// What the applied torque is, as [`applied_note`] reads it (delays in ms).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Applied {
+    Limited,
+    Delayed(f64),
+    DelayedLimited(f64),
+    Other,
+}
+
+impl std::fmt::Display for Applied {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Applied::Limited => write!(f, "limited"),
+            Applied::Delayed(d) => write!(f, "commanded delayed {}", ms(*d)),
+            Applied::DelayedLimited(d) => write!(f, "commanded delayed {}, limited", ms(*d)),
+            Applied::Other => write!(f, "after the actuator model"),
+        }
     }
 }
 
@@ -516,7 +543,7 @@ fn ms(v: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::applied_note;
+    use super::{Applied, applied_note};
 
     #[test]
     fn the_applied_torque_is_named_by_what_the_samples_show() {
@@ -526,9 +553,12 @@ mod tests {
         let delayed: Vec<f64> = (0..50)
             .map(|k| if k == 0 { 0.0 } else { u[k - 1] })
             .collect();
-        assert_eq!(applied_note(&t, &u, &delayed), "commanded delayed 1 ms");
+        assert_eq!(
+            applied_note(&t, &u, &delayed).to_string(),
+            "commanded delayed 1 ms"
+        );
         let limited: Vec<f64> = u.iter().map(|u| u.clamp(-9.0, 9.0)).collect();
-        assert_eq!(applied_note(&t, &u, &limited), "limited");
+        assert_eq!(applied_note(&t, &u, &limited).to_string(), "limited");
         let both: Vec<f64> = delayed.iter().map(|u| u.clamp(-9.0, 9.0)).collect();
         assert_eq!(
             applied_note(&t, &u, &both),
@@ -536,7 +566,7 @@ mod tests {
         );
         // Neither delayed nor limited (an amplified torque): said so, not guessed.
         let other: Vec<f64> = u.iter().map(|u| 1.1 * u).collect();
-        assert_eq!(applied_note(&t, &u, &other), "after the actuator model");
+        assert_eq!(applied_note(&t, &u, &other), Applied::Other);
     }
 }
 

@@ -34,11 +34,26 @@ fn applied_torque_is_drawn_only_where_it_differs_from_the_commanded() {
     );
     assert_eq!(frenet_run("paper-helix.toml", &dir.join("ideal"), &[]), 0);
     let svg = |run: &str| std::fs::read_to_string(dir.join(run).join("u_large.svg")).unwrap();
-    // One "applied" legend entry per panel plus the title, saying what the samples show: the
-    // scenario's one-period (1 ms) delay, no saturation.
+    // The figure's title and each panel's, saying what the samples show: the scenario's
+    // one-period (1 ms) delay, no saturation, so the same curve 1 ms later (not drawn).
     assert_eq!(svg("exp").matches("applied").count(), 5);
-    assert_eq!(svg("exp").matches("commanded delayed 1 ms)").count(), 4);
+    assert_eq!(
+        svg("exp")
+            .matches("applied = commanded delayed 1 ms (not drawn)")
+            .count(),
+        4
+    );
     assert_eq!(svg("ideal").matches("applied").count(), 0);
+    // Clamped torques (K_d = 50 under the continuous limits: u1 saturates for 4 ms): the
+    // applied torque is drawn, in joint 1's panel only.
+    let limited = ["plant.torque_limit=continuous", "controller.dynamic.k_d=50"];
+    assert_eq!(
+        frenet_run("paper-helix.toml", &dir.join("clamped"), &limited),
+        0
+    );
+    let clamped = svg("clamped");
+    assert_eq!(clamped.matches("applied (limited)").count(), 1);
+    assert!(!clamped.contains("(not drawn)"));
     for f in ["q_large.png", "q_small.png", "progress.png"] {
         assert!(dir.join("ideal").join(f).is_file(), "{f}");
     }

@@ -1,41 +1,48 @@
-//! Tick labels that tell adjacent ticks apart: three significant digits, and as many more as
-//! the spacing of the ticks needs (q7 near −1.52 rad moving by 1e-4 rad would otherwise read
-//! "-1.52" on every tick).
+//! Tick labels that tell adjacent ticks apart: every tick of an axis printed to the decade of
+//! the step between ticks (q7 near −1.52 rad moving by 1e-4 rad read "-1.52" on every tick with
+//! three significant digits; now −1.52105, −1.52110, …).
 
-/// The most ticks an axis asks plotters for. Its key points are then at least
-/// span / MAX_TICKS apart (plotters halves or fifths a power of ten while the count stays
-/// within the maximum).
+use plotters::coord::ranged1d::{BoldPoints, Ranged};
+use plotters::coord::types::RangedCoordf64;
+
+/// The most ticks an axis asks plotters for.
 pub const MAX_TICKS: usize = 10;
 
-/// The label of tick `v` on an axis spanning `lo..hi` with at most `max_ticks` ticks: three
-/// significant digits (scientific outside 1e-3 … 1e4, as [`crate::sweep_plots::significant`]),
-/// more when ticks `(hi − lo) / max_ticks` apart would otherwise print alike, and "0" rather
-/// than "-0.0" or "1.2e-17" for a tick at zero.
-pub fn tick_label(v: f64, lo: f64, hi: f64, max_ticks: usize) -> String {
-    let step = (hi - lo).abs() / max_ticks.max(1) as f64;
-    let tiny = (1e-9 * lo.abs().max(hi.abs())).max(1e-6 * step);
-    if v.abs() <= tiny || !v.is_finite() {
-        return if v.is_finite() {
-            "0".into()
-        } else {
-            v.to_string()
-        };
+/// The ticks plotters draws on `lo..hi` when asked for at most `max_ticks`.
+pub fn ticks(lo: f64, hi: f64, max_ticks: usize) -> Vec<f64> {
+    if !(lo.is_finite() && hi.is_finite()) || lo == hi {
+        return Vec::new();
     }
-    if !step.is_finite() || step <= 0.0 {
+    RangedCoordf64::from(lo.min(hi)..lo.max(hi)).key_points(BoldPoints(max_ticks))
+}
+
+/// The label of tick `v` on an axis spanning `lo..hi` with at most `max_ticks` ticks. Ticks
+/// are multiples of a step 1, 2 or 5 × 10^k (plotters' choice); each is printed with the
+/// decimals of 10^k, so that adjacent ticks differ and all share one format: fixed-point, or
+/// scientific when the axis' largest value is below 1e-3 or from 1e5 on; "0" at zero (not
+/// "-0.0" or "1.2e-17").
+pub fn tick_label(v: f64, lo: f64, hi: f64, max_ticks: usize) -> String {
+    let t = ticks(lo, hi, max_ticks);
+    let step = match t.as_slice() {
+        [a, b, ..] => b - a,
+        // One tick or none: the span stands in for the step.
+        _ => (hi - lo).abs(),
+    };
+    if !v.is_finite() || !step.is_finite() || step <= 0.0 {
         return crate::sweep_plots::significant(v);
     }
-    // Ticks are multiples of a step ≥ `step`, itself ≥ 10^floor(log10 step): printing down to
-    // that decade tells any two apart.
-    let finest = step.log10().floor() as i32;
-    let a = v.abs();
-    if !(1e-3..1e4).contains(&a) {
-        let e = a.log10().floor() as i32;
-        let digits = (e - finest).clamp(2, 15) as usize;
+    if v.abs() <= 1e-6 * step {
+        return "0".into();
+    }
+    // The step's decade, robust to its rounding (0.1 computed as 0.09999999999999998).
+    let k = (step.log10() + 1e-9).floor() as i32;
+    let largest = lo.abs().max(hi.abs());
+    if !(1e-3..1e5).contains(&largest) {
+        let e = v.abs().log10().floor() as i32;
+        let digits = (e - k).clamp(0, 15) as usize;
         format!("{v:.digits$e}")
     } else {
-        let sig = crate::sweep_plots::significant(v);
-        let sig_decimals = sig.split_once('.').map_or(0, |(_, d)| d.len());
-        let decimals = sig_decimals.max((-finest).clamp(0, 15) as usize);
+        let decimals = (-k).clamp(0, 15) as usize;
         format!("{v:.decimals$}")
     }
 }
@@ -44,47 +51,45 @@ pub fn tick_label(v: f64, lo: f64, hi: f64, max_ticks: usize) -> String {
 mod tests {
     use super::*;
 
-    /// The ticks plotters draws on lo..hi (at most `max` of them).
-    fn ticks(lo: f64, hi: f64, max: usize) -> Vec<f64> {
-        use plotters::coord::ranged1d::{BoldPoints, Ranged};
-        plotters::coord::types::RangedCoordf64::from(lo..hi).key_points(BoldPoints(max))
+    fn labels(lo: f64, hi: f64) -> Vec<String> {
+        ticks(lo, hi, MAX_TICKS)
+            .iter()
+            .map(|&v| tick_label(v, lo, hi, MAX_TICKS))
+            .collect()
     }
 
     fn assert_distinct(lo: f64, hi: f64) {
         let t = ticks(lo, hi, MAX_TICKS);
         assert!(t.len() >= 2, "{lo}..{hi}: {t:?}");
-        let labels: Vec<String> = t
-            .iter()
-            .map(|&v| tick_label(v, lo, hi, MAX_TICKS))
-            .collect();
+        let labels = labels(lo, hi);
         for w in labels.windows(2) {
             assert_ne!(w[0], w[1], "{lo}..{hi}: {labels:?}");
         }
-        // Each label reads back within a tenth of a step of its tick.
+        // Each label reads back within a hundredth of a step of its tick.
         for (v, l) in t.iter().zip(&labels) {
             let back: f64 = l.parse().unwrap();
-            assert!((back - v).abs() <= 0.1 * (t[1] - t[0]), "{l} for {v}");
+            assert!((back - v).abs() <= 0.01 * (t[1] - t[0]), "{l} for {v}");
         }
     }
 
     #[test]
     fn a_large_offset_with_a_small_range_keeps_ticks_apart() {
-        // q7 of the paper run: −1.52 rad moving by 1e-4 rad.
+        // q7 of paper-experiment-like: −1.52 rad moving by 1e-4 rad.
         assert_distinct(-1.52 - 5e-5, -1.52 + 5e-5);
         assert_distinct(1.52, 1.52 + 1e-4);
-        let (lo, hi) = (1.52, 1.52 + 1e-4);
-        let t = ticks(lo, hi, MAX_TICKS);
-        assert!(tick_label(t[1], lo, hi, MAX_TICKS).starts_with("1.52"));
-        // The same offsets in scientific notation and at large magnitudes.
+        assert_eq!(labels(1.52, 1.52 + 1e-4)[1], "1.52001");
+        // The same in scientific notation and at large magnitudes.
         assert_distinct(1.52e-4, 1.52e-4 + 1e-8);
+        assert_distinct(1.52e5, 1.52e5 + 1e-2);
         assert_distinct(15200.0, 15200.0 + 1e-2);
     }
 
     #[test]
-    fn ordinary_ranges_keep_three_significant_digits() {
-        assert_eq!(tick_label(0.5, 0.0, 1.0, MAX_TICKS), "0.500");
-        assert_eq!(tick_label(12.5, 0.0, 30.0, MAX_TICKS), "12.5");
-        assert_eq!(tick_label(2.5e-5, 0.0, 1e-4, MAX_TICKS), "2.50e-5");
+    fn ordinary_ranges_print_to_the_decade_of_their_step() {
+        assert_eq!(labels(0.0, 1.0), ["0", "0.2", "0.4", "0.6", "0.8", "1.0"]);
+        assert_eq!(labels(-0.13, 0.21)[..3], ["-0.10", "-0.05", "0"]);
+        assert_eq!(labels(0.0, 30.0)[1], "5");
+        assert_eq!(labels(0.0, 1e-4)[1], "2e-5");
         assert_eq!(tick_label(-1e-17, -1.0, 1.0, MAX_TICKS), "0");
         assert_eq!(tick_label(-0.0, -1.0, 1.0, MAX_TICKS), "0");
         for (lo, hi) in [

@@ -359,10 +359,51 @@ impl Figure {
             .label_font((FAMILY, 13))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
+            .position(legend_corner(panel, (x0, x1), (y0, y1), (width, height)))
             .draw()?;
         Ok(plot)
     }
+}
+
+/// The corner of the plot where the legend hides the fewest samples (upper right on a tie,
+/// then upper left, lower right, lower left); its size estimated from the labels (13 px font).
+fn legend_corner(
+    panel: &Panel,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    (width, height): (usize, f64),
+) -> SeriesLabelPosition {
+    let labels = panel
+        .series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .chain(panel.band.iter().map(|b| b.label.chars().count()));
+    let entries = labels.clone().count() as f64;
+    let (w, h) = (
+        (50.0 + 7.5 * labels.max().unwrap_or(0) as f64) / width as f64,
+        (12.0 + 18.0 * entries) / height,
+    );
+    // Corners as (x from, y from) in the plot's unit square, y up; 10 px from the edges.
+    let (mx, my) = (10.0 / width as f64, 10.0 / height);
+    let corners = [
+        (SeriesLabelPosition::UpperRight, 1.0 - mx - w, 1.0 - my - h),
+        (SeriesLabelPosition::UpperLeft, mx, 1.0 - my - h),
+        (SeriesLabelPosition::LowerRight, 1.0 - mx - w, my),
+        (SeriesLabelPosition::LowerLeft, mx, my),
+    ];
+    let mut hidden = [0usize; 4];
+    for s in &panel.series {
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            let (u, v) = ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
+            for (k, &(_, a, b)) in corners.iter().enumerate() {
+                if u >= a && u <= a + w && v >= b && v <= b + h {
+                    hidden[k] += 1;
+                }
+            }
+        }
+    }
+    let best = (0..4).min_by_key(|&k| (hidden[k], k)).unwrap_or(0);
+    corners[best].0.clone()
 }
 
 /// A marker: a dashed vertical line over the plot's height, its label on a white box to the

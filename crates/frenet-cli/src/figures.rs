@@ -309,6 +309,7 @@ pub fn write_all(
             _ => false,
         };
         let any_saturated = runs.iter().any(|r| joints.clone().any(|i| saturated(r, i)));
+        let mut any_drawn = false;
         if any_saturated {
             for (p, i) in u_panels.iter_mut().zip(joints.clone()) {
                 for s in p.series.iter_mut() {
@@ -331,6 +332,7 @@ pub fn write_all(
                         p.title = format!("{}; applied{who} = {note} (not drawn)", p.title);
                         continue;
                     }
+                    any_drawn = true;
                     p.series.push(Series {
                         label: format!("applied{who} ({note})"),
                         x: col(r.rec, "t"),
@@ -344,8 +346,12 @@ pub fn write_all(
         jobs.push((
             format!("u_{name}"),
             Job::Figure(Figure {
-                title: if any_saturated {
+                title: if any_drawn {
                     format!("Control torques u, {name} joints: commanded and applied")
+                } else if any_saturated {
+                    format!(
+                        "Control torques u, {name} joints: commanded (the applied: panel titles)"
+                    )
                 } else {
                     format!("Control torques u, {name} joints")
                 },

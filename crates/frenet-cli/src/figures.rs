@@ -567,7 +567,7 @@ mod tests {
         assert_eq!(applied_note(&t, &u, &limited).to_string(), "limited");
         let both: Vec<f64> = delayed.iter().map(|u| u.clamp(-9.0, 9.0)).collect();
         assert_eq!(
-            applied_note(&t, &u, &both),
+            applied_note(&t, &u, &both).to_string(),
             "commanded delayed 1 ms, limited"
         );
         // Neither delayed nor limited (an amplified torque): said so, not guessed.

@@ -547,6 +547,12 @@ fn ms(v: f64) -> String {
     format!("{s} ms")
 }
 
+/// One figure to draw.
+enum Job {
+    Figure(Figure),
+    Path(Path3d),
+}
+
 #[cfg(test)]
 mod tests {
     use super::{Applied, applied_note};
@@ -574,10 +580,4 @@ mod tests {
         let other: Vec<f64> = u.iter().map(|u| 1.1 * u).collect();
         assert_eq!(applied_note(&t, &u, &other), Applied::Other);
     }
-}
-
-/// One figure to draw.
-enum Job {
-    Figure(Figure),
-    Path(Path3d),
 }

@@ -224,7 +224,9 @@ fn tick_edge(
             r[i].1
         }
     };
-    let mut best: Option<((i32, i32), [f64; 3], [f64; 3])> = None;
+    // (depth sum, screen y sum) of the best edge so far, and its ends.
+    type Edge = ((i32, i32), [f64; 3], [f64; 3]);
+    let mut best: Option<Edge> = None;
     for i in (0..3).filter(|&i| i != idx) {
         let j = 3 - i - idx;
         for v in [r[j].0, r[j].1] {

@@ -351,28 +351,40 @@ impl Figure {
                 }
             }
         }
-        for m in self.markers.iter().filter(|m| m.x >= x0 && m.x <= x1) {
-            draw_marker(&chart, m, (x0, x1), &plot)?;
+        let shown: Vec<&Marker> = self
+            .markers
+            .iter()
+            .filter(|m| m.x >= x0 && m.x <= x1)
+            .collect();
+        let (corner, labels_on_top) = placement(panel, &shown, (x0, x1), (y0, y1), (width, height));
+        for (k, m) in shown.iter().enumerate() {
+            draw_marker(&chart, m, (x0, x1), &plot, labels_on_top, k)?;
         }
         chart
             .configure_series_labels()
             .label_font((FAMILY, 13))
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
-            .position(legend_corner(panel, (x0, x1), (y0, y1), (width, height)))
+            .position(corner)
             .draw()?;
         Ok(plot)
     }
 }
 
-/// The corner of the plot where the legend hides the fewest samples (upper right on a tie,
-/// then upper left, lower right, lower left); its size estimated from the labels (13 px font).
-fn legend_corner(
+/// Where the legend and the markers' labels go: the legend in a corner, the labels at the top
+/// or the bottom of their lines (left of them), the combination that hides the fewest samples
+/// without the two overlapping (ties: legend upper right, then upper left, lower right, lower
+/// left; labels at the bottom). Sizes estimated from the labels (13 px font).
+fn placement(
     panel: &Panel,
+    markers: &[&Marker],
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
     (width, height): (usize, f64),
-) -> SeriesLabelPosition {
+) -> (SeriesLabelPosition, bool) {
+    let (pw, ph) = (width as f64, height);
+    // Boxes in the plot's unit square, y up: (left, bottom, right, top).
+    type Box = (f64, f64, f64, f64);
     let labels = panel
         .series
         .iter()
@@ -380,39 +392,88 @@ fn legend_corner(
         .chain(panel.band.iter().map(|b| b.label.chars().count()));
     let entries = labels.clone().count() as f64;
     let (w, h) = (
-        (50.0 + 7.5 * labels.max().unwrap_or(0) as f64) / width as f64,
-        (12.0 + 18.0 * entries) / height,
+        (50.0 + 7.5 * labels.max().unwrap_or(0) as f64) / pw,
+        (12.0 + 18.0 * entries) / ph,
     );
-    // Corners as (x from, y from) in the plot's unit square, y up; 10 px from the edges.
-    let (mx, my) = (10.0 / width as f64, 10.0 / height);
-    let corners = [
-        (SeriesLabelPosition::UpperRight, 1.0 - mx - w, 1.0 - my - h),
-        (SeriesLabelPosition::UpperLeft, mx, 1.0 - my - h),
-        (SeriesLabelPosition::LowerRight, 1.0 - mx - w, my),
-        (SeriesLabelPosition::LowerLeft, mx, my),
+    let (mx, my) = (10.0 / pw, 10.0 / ph);
+    let corners: [(SeriesLabelPosition, Box); 4] = [
+        (
+            SeriesLabelPosition::UpperRight,
+            (1.0 - mx - w, 1.0 - my - h, 1.0 - mx, 1.0 - my),
+        ),
+        (
+            SeriesLabelPosition::UpperLeft,
+            (mx, 1.0 - my - h, mx + w, 1.0 - my),
+        ),
+        (
+            SeriesLabelPosition::LowerRight,
+            (1.0 - mx - w, my, 1.0 - mx, my + h),
+        ),
+        (SeriesLabelPosition::LowerLeft, (mx, my, mx + w, my + h)),
     ];
-    let mut hidden = [0usize; 4];
-    for s in &panel.series {
-        for (&x, &y) in s.x.iter().zip(&s.y) {
-            let (u, v) = ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
-            for (k, &(_, a, b)) in corners.iter().enumerate() {
-                if u >= a && u <= a + w && v >= b && v <= b + h {
-                    hidden[k] += 1;
+    // Each marker's label box at the bottom and at the top, as draw_marker places it.
+    let label_boxes = |top: bool| -> Vec<Box> {
+        markers
+            .iter()
+            .enumerate()
+            .map(|(k, m)| {
+                let px = (m.x - x0) / (x1 - x0);
+                let (tw, th) = (
+                    (7.5 * m.label.chars().count() as f64 + 12.0) / pw,
+                    24.0 / ph,
+                );
+                let off = k as f64 * th;
+                if top {
+                    (px - tw, 1.0 - off - th, px, 1.0 - off)
+                } else {
+                    (px - tw, off, px, off + th)
                 }
+            })
+            .collect()
+    };
+    let unit = |x: f64, y: f64| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
+    let hidden = |b: &Box| -> usize {
+        panel
+            .series
+            .iter()
+            .flat_map(|s| s.x.iter().zip(&s.y))
+            .map(|(&x, &y)| unit(x, y))
+            .filter(|&(u, v)| u >= b.0 && u <= b.2 && v >= b.1 && v <= b.3)
+            .count()
+    };
+    let overlap = |a: &Box, b: &Box| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
+    let mut best: Option<(usize, SeriesLabelPosition, bool)> = None;
+    for (corner, legend) in &corners {
+        let in_legend = hidden(legend);
+        for top in [false, true] {
+            let boxes = label_boxes(top);
+            if markers.is_empty() && top {
+                continue;
+            }
+            if boxes.iter().any(|b| overlap(b, legend)) {
+                continue;
+            }
+            let cost = in_legend + boxes.iter().map(hidden).sum::<usize>();
+            if best.as_ref().is_none_or(|b| cost < b.0) {
+                best = Some((cost, corner.clone(), top));
             }
         }
     }
-    let best = (0..4).min_by_key(|&k| (hidden[k], k)).unwrap_or(0);
-    corners[best].0.clone()
+    // Every combination overlaps (a very tall legend): the legend upper right, labels below.
+    best.map_or((SeriesLabelPosition::UpperRight, false), |(_, c, top)| {
+        (c, top)
+    })
 }
 
 /// A marker: a dashed vertical line over the plot's height, its label on a white box to the
-/// line's left at the bottom (clear of the legend, upper right).
+/// line's left, at the top or the bottom ([`placement`]), the k-th one line further in.
 fn draw_marker<DB: DrawingBackend>(
     chart: &ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
     m: &Marker,
     (x0, x1): (f64, f64),
     plot: &PixelArea,
+    on_top: bool,
+    k: usize,
 ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
     let color = PALETTE[m.color % PALETTE.len()];
     let area = chart.plotting_area().strip_coord_spec();
@@ -433,7 +494,9 @@ fn draw_marker<DB: DrawingBackend>(
     } else {
         px + 6
     };
-    let top = h - 6 - th;
+    // The k-th label of a panel one line further from the edge.
+    let off = k as i32 * 24;
+    let top = if on_top { 6 + off } else { h - 6 - th - off };
     area.draw(&Rectangle::new(
         [(left - 3, top - 2), (left + tw + 3, top + th + 2)],
         WHITE.mix(0.85).filled(),

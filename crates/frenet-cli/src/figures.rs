@@ -409,7 +409,20 @@ pub fn write_all(
     let panels: Vec<Panel> = [
         one("s", "path parameter s", "[m]"),
         one("s_dot", "path speed ṡ", "[m/s]"),
-        one("sigma_min", "σ_min(L), smallest singular value", "[1]"),
+        // L maps joint rates to path-frame velocity: m/rad for a revolute arm.
+        one(
+            "sigma_min",
+            "σ_min(L), smallest singular value",
+            match (
+                joints.rotational.iter().all(|&r| r),
+                joints.rotational.iter().any(|&r| r),
+            ) {
+                _ if joints.rotational.is_empty() => "[m/rad or 1]",
+                (true, _) => "[m/rad]",
+                (false, true) => "[m/rad and 1]",
+                (false, false) => "[1]",
+            },
+        ),
     ]
     .into_iter()
     .filter(|p| !p.series.is_empty())

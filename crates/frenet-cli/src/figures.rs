@@ -568,7 +568,36 @@ enum Job {
 
 #[cfg(test)]
 mod tests {
-    use super::{Applied, applied_note};
+    use super::{Applied, applied_note, initial_deviation};
+
+    fn table(t: &[f64], e: &[f64]) -> crate::table::Table {
+        let rows: String = t.iter().zip(e).map(|(t, e)| format!("{t},{e}\n")).collect();
+        crate::table::Table::parse_csv(format!("t,e_d_norm\n{rows}").as_bytes(), "test").unwrap()
+    }
+
+    #[test]
+    fn the_initial_deviation_lasts_until_a_quarter_of_its_peak() {
+        // ‖e_d‖ rising to 16 mm at 0.07 s, then decaying as exp(-(t - 0.07)/0.05).
+        let t: Vec<f64> = (0..=3000).map(|k| k as f64 * 1e-3).collect();
+        let e: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                0.016
+                    * if t < 0.07 {
+                        t / 0.07
+                    } else {
+                        (-(t - 0.07) / 0.05).exp()
+                    }
+            })
+            .collect();
+        let (t_w, peak) = initial_deviation(&table(&t, &e)).unwrap();
+        // exp(-x/0.05) = 1/4 at x = 0.05 ln 4 = 0.0693 s.
+        assert!((t_w - (0.07 + 0.05 * 4f64.ln())).abs() <= 1e-3, "{t_w}");
+        assert_eq!(peak, 0.016);
+        // A deviation that never decays within the first half of the run: no zoom.
+        let late: Vec<f64> = t.iter().map(|&t| 1e-3 * (1.0 + t)).collect();
+        assert_eq!(initial_deviation(&table(&t, &late)), None);
+    }
 
     #[test]
     fn the_applied_torque_is_named_by_what_the_samples_show() {

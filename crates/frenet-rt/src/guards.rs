@@ -193,6 +193,16 @@ impl GuardConfig {
         }
     }
 
+    /// The scenario's guards: [`GuardConfig::for_model`] of its nominal model, with k_max from
+    /// its law (λ-tracking's `k_max`, else the default). `frenet live` and the C ABI.
+    pub fn for_scenario(sc: &frenet_sim::Scenario) -> GuardConfig {
+        let k_max = match sc.dynamic() {
+            frenet_sim::scenario::DynamicLaw::LambdaTracking { k_max, .. } => *k_max,
+            _ => None,
+        };
+        GuardConfig::for_model(sc.model(), k_max)
+    }
+
     /// The state guards: non-finite, position margin, velocity. Allocation-free.
     pub fn check_state(
         &self,

@@ -11,6 +11,7 @@ pub mod clock;
 pub mod guards;
 pub mod lockstep;
 pub mod log;
+pub mod measured;
 pub mod plant;
 pub mod realtime;
 pub mod robot;
@@ -21,5 +22,6 @@ pub mod udp;
 
 pub use clock::{Clock, FakeClock, MonotonicClock};
 pub use guards::{GuardConfig, StopReason, TorqueLimitMode, Trip};
+pub use measured::MeasuredStep;
 pub use robot::{Robot, RobotState};
 pub use runtime::{LiveOutcome, LiveSettings, log_columns, run_live};

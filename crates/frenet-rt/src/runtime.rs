@@ -120,7 +120,7 @@ pub fn run_live(
     let mut missed_row = 0u32;
     let mut window = vec![false; gd.missed_window.max(1) as usize];
     let mut missed_in_window = 0u32;
-    let mut t_prev: Option<f64> = None;
+    let mut step = crate::measured::MeasuredStep::new();
     let mut t_sent = 0.0;
     let mut tripped: Option<Trip> = None;
     let mut still_since: Option<f64> = None;
@@ -187,15 +187,11 @@ pub fn run_live(
         let mut stopping = tripped.is_some();
         let mut sent = false;
         if !stopping && got {
-            if let Some(tp) = t_prev {
-                ctrl.advance(t - tp);
-            }
-            let out = ctrl.tick(t, &st.q, &st.q_dot);
+            let out = step.tick(ctrl, t, &st.q, &st.q_dot);
             u.copy_from_slice(out.u.as_slice());
             let singular = out.status == frenet_control::Status::Singular;
             let e_d_norm = out.e_d.norm();
             let k_gain = k_index.map(|i| ctrl.states()[i]);
-            t_prev = Some(t);
             let g = if singular {
                 Some((StopReason::Singular, None, f64::NAN, f64::NAN))
             } else {

@@ -178,11 +178,7 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         None => crate::outdir::default_result_dir(&format!("live-{}", sc.name()))?,
     };
     let staged = StagedDir::create(&dir, args.force, "live.json")?;
-    let k_max = match sc.dynamic() {
-        frenet_sim::scenario::DynamicLaw::LambdaTracking { k_max, .. } => *k_max,
-        _ => None,
-    };
-    let mut guards = GuardConfig::for_model(sc.model(), k_max);
+    let mut guards = GuardConfig::for_scenario(&sc);
     guards.torque_mode = match args.torque_limit {
         TorqueMode::Clamp => TorqueLimitMode::Clamp,
         TorqueMode::Stop => TorqueLimitMode::Stop,

@@ -16,6 +16,9 @@ bash tools/test-python.sh
 # Debian's packages if missing; needs root), and the Kubernetes manifest's structure (no cluster).
 cargo build --locked --profile test -q -p frenet-cli --bin frenet
 bash tools/test-slurm.sh target/debug/frenet
+# The C ABI from C: examples/torque_cycle.c built with cc against the static and shared library,
+# run for 3 s at 1 kHz against `frenet arm-sim --udp` on loopback (docs/realtime.md).
+bash tools/test-capi.sh target/debug/frenet
 # The 3D replay in headless Chromium (installed from Debian's packages if missing; needs root):
 # the tip the page computes from q equals timeseries.csv's p to 1e-6 m (docs/view.md).
 bash tools/test-browser.sh target/debug/frenet

@@ -72,7 +72,7 @@ impl Drop for Controller {
 }
 
 /// Measured-looking states and irregular tick times: q0 plus small smooth motions, steps of
-/// 0.9–1.3 ms.
+/// 1.0–1.2 ms.
 fn inputs(sc: &Scenario, ticks: usize) -> Vec<(f64, Vec<f64>, Vec<f64>)> {
     let mut t = 0.0;
     (0..ticks)
@@ -136,6 +136,13 @@ fn tick_is_driven_controllers_with_the_measured_step() {
         .collect();
     assert_eq!(names, expected);
     assert!(names.contains(&"K".to_string()) && names.contains(&"q_dot_ref7".to_string()));
+    let k_index = reference
+        .closed_loop()
+        .controller
+        .state_names()
+        .iter()
+        .position(|s| s == "K")
+        .unwrap();
     let mut u = vec![0.0; n];
     let mut sig = vec![0.0; count];
     let mut e_d = [0.0; 3];
@@ -174,7 +181,7 @@ fn tick_is_driven_controllers_with_the_measured_step() {
             assert_eq!(frenet_controller_gain_k(c.0, &mut k), FrenetStatus::Ok);
             assert_eq!(frenet_controller_s(c.0, &mut s), FrenetStatus::Ok);
         }
-        assert_eq!(k, reference.states()[reference.states().len() - 1]);
+        assert_eq!(k, reference.states()[k_index]);
         assert_eq!(s, reference.s());
     }
     // The law moved: e_d is not zero, K adapted, u not constant.
@@ -554,10 +561,10 @@ fn a_tick_with_its_guards_allocates_nothing() {
     let c = Controller::new(&scenario_file());
     let g = guards();
     let ticks = inputs(&sc, 400);
-    let mut u = vec![0.0; 7];
-    let mut u_last = vec![0.0; 7];
-    let mut grav = vec![0.0; 7];
-    let mut sig = vec![0.0; 64];
+    let mut u = [0.0; 7];
+    let mut u_last = [0.0; 7];
+    let mut grav = [0.0; 7];
+    let mut sig = [0.0; 64];
     let mut count = 0;
     let mut e_d = [0.0; 3];
     let tau = [0.0; 7];

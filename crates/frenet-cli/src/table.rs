@@ -16,7 +16,17 @@ impl Table {
     /// The recorded time series of a run.
     pub fn from_recorder(rec: &frenet_sim::recorder::Recorder) -> Table {
         let names = rec.names().to_vec();
-        let cols = (0..names.len()).map(|j| rec.column(j).collect()).collect();
+        // Row by row: the recorder's rows are read once, in order (a column at a time strides
+        // through all of them for each column).
+        let mut cols: Vec<Vec<f64>> = names
+            .iter()
+            .map(|_| Vec::with_capacity(rec.rows()))
+            .collect();
+        for row in rec.data.chunks_exact(rec.width) {
+            for (col, &v) in cols.iter_mut().zip(row) {
+                col.push(v);
+            }
+        }
         Table { names, cols }
     }
 

@@ -16,24 +16,81 @@ use crate::termination::Termination;
 /// are ryu's shortest round-trip form (an integral value without its `.0`: `0`, `30`, `-0`), so
 /// a value read back is the recorded one bit for bit and the same run gives byte-identical
 /// files. Rows are assembled as bytes, without `core::fmt` per value (issue 17).
-pub fn write_timeseries_csv(w: &mut dyn Write, rec: &Recorder) -> std::io::Result<()> {
-    let mut out = std::io::BufWriter::with_capacity(1 << 16, w);
-    out.write_all(rec.names().join(",").as_bytes())?;
-    out.write_all(b"\n")?;
+///
+/// Called from outside rayon's pool (nothing else running in parallel, `frenet run
+/// --no-plots`), the rows are cut into one part per worker: the first streamed to `w` while
+/// the others are formatted into memory on the other workers, then written in order; the
+/// bytes are the same. Within the pool (beside the figures, in a sweep's worker) it streams
+/// on the calling thread: the other workers have their own work, and one synchronization
+/// per part rather than per block keeps a loaded machine from serializing the handoffs.
+pub fn write_timeseries_csv(w: &mut (dyn Write + Send), rec: &Recorder) -> std::io::Result<()> {
+    // Parts of fewer rows than this are not worth a thread.
+    const MIN_PART_ROWS: usize = 2048;
+    let parts = if rayon::current_thread_index().is_none() {
+        rayon::current_num_threads().clamp(1, (rec.rows() / MIN_PART_ROWS).max(1))
+    } else {
+        1
+    };
+    write_timeseries_csv_in_parts(w, rec, parts)
+}
+
+/// [`write_timeseries_csv`] with the rows cut into `parts` (at least one): the first streamed,
+/// the others formatted in parallel into memory. The bytes do not depend on `parts`.
+pub fn write_timeseries_csv_in_parts(
+    w: &mut (dyn Write + Send),
+    rec: &Recorder,
+    parts: usize,
+) -> std::io::Result<()> {
+    use rayon::prelude::*;
+    let mut header = rec.names().join(",").into_bytes();
+    header.push(b'\n');
+    let width = rec.width.max(1);
+    let rows = rec.data.len() / width;
+    let parts = parts.max(1);
+    let part_rows = rows.div_ceil(parts).max(1);
+    let mut chunks = rec.data[..rows * width].chunks(part_rows * width);
+    let first = chunks.next().unwrap_or(&[]);
+    let rest: Vec<&[f64]> = chunks.collect();
+    let mut stream = || -> std::io::Result<()> {
+        let mut out = std::io::BufWriter::with_capacity(1 << 20, &mut *w);
+        out.write_all(&header)?;
+        let mut line = Vec::with_capacity(width * 24);
+        for row in first.chunks_exact(width) {
+            format_rows(&mut line, row, width);
+            out.write_all(&line)?;
+        }
+        out.flush()
+    };
+    if rest.is_empty() {
+        return stream();
+    }
+    let (streamed, texts) = rayon::join(&mut stream, || {
+        rest.par_iter()
+            .map(|part| {
+                let mut text = Vec::with_capacity(part.len() * 20);
+                format_rows(&mut text, part, width);
+                text
+            })
+            .collect::<Vec<Vec<u8>>>()
+    });
+    streamed?;
+    texts.iter().try_for_each(|text| w.write_all(text))?;
+    w.flush()
+}
+
+/// Appends the CSV text of whole rows (`width` values each) to `out`, after clearing it.
+fn format_rows(out: &mut Vec<u8>, rows: &[f64], width: usize) {
+    out.clear();
     let mut text = ryu::Buffer::new();
-    let mut line: Vec<u8> = Vec::with_capacity(rec.width * 24);
-    for row in rec.data.chunks_exact(rec.width) {
-        line.clear();
+    for row in rows.chunks_exact(width) {
         for (j, &v) in row.iter().enumerate() {
             if j > 0 {
-                line.push(b',');
+                out.push(b',');
             }
-            line.extend_from_slice(shortest(&mut text, v));
+            out.extend_from_slice(shortest(&mut text, v));
         }
-        line.push(b'\n');
-        out.write_all(&line)?;
+        out.push(b'\n');
     }
-    out.flush()
 }
 
 /// The shortest text that parses back to `v` (NaN and ±inf as Rust prints them: `NaN`, `inf`,

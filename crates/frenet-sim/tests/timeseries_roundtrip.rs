@@ -5,7 +5,9 @@
 
 mod common;
 
-use frenet_sim::output::{TimeseriesFormat, write_timeseries, write_timeseries_csv};
+use frenet_sim::output::{
+    TimeseriesFormat, write_timeseries, write_timeseries_csv, write_timeseries_csv_in_parts,
+};
 use frenet_sim::parquet_columns::read_columns;
 use frenet_sim::recorder::Recorder;
 use frenet_sim::simulate;
@@ -87,6 +89,37 @@ fn awkward_doubles_read_back_bit_for_bit() {
     write_timeseries_csv(&mut csv, &rec).unwrap();
     let (_, values) = parse(std::str::from_utf8(&csv).unwrap());
     assert!(values.iter().all(|v| v.is_nan()));
+}
+
+#[test]
+fn the_csv_is_the_same_in_any_number_of_parts() {
+    // 5000 rows of doubles spread over the exponents (a fixed LCG of bit patterns, finite).
+    let mut rec = Recorder::new(1, &[], false, 5000, true);
+    let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+    rec.data = (0..rec.width * 5000)
+        .map(|_| {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            let v = f64::from_bits(x >> 2 | (x & 1) << 63);
+            if v.is_finite() { v } else { 0.5 }
+        })
+        .collect();
+    let write = |parts| {
+        let mut csv = Vec::new();
+        write_timeseries_csv_in_parts(&mut csv, &rec, parts).unwrap();
+        csv
+    };
+    let one = write(1);
+    let (names, values) = parse(std::str::from_utf8(&one).unwrap());
+    assert_eq!(names, rec.names());
+    assert_bits_equal(&values, &rec.data);
+    for parts in [2, 3, 7, 5001] {
+        assert!(write(parts) == one, "{parts} parts differ from one");
+    }
+    let mut csv = Vec::new();
+    write_timeseries_csv(&mut csv, &rec).unwrap();
+    assert!(csv == one);
 }
 
 /// Writes `rec` as Parquet into a scratch directory and reads it back, row-major.

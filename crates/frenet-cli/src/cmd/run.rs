@@ -145,7 +145,27 @@ pub fn write_results(
     result: &RunResult,
     plots: bool,
 ) -> anyhow::Result<()> {
-    write_timeseries(dir, &result.recorder, scenario.output_format())?;
+    if !plots {
+        // From outside rayon's pool the CSV is formatted on every worker.
+        write_timeseries(dir, &result.recorder, scenario.output_format())?;
+        return write_summary_and_figures(dir, scenario, result, plots);
+    }
+    // The time series and the figures are independent: written side by side on rayon's
+    // workers, the CSV streamed on one while the figures are drawn on the others.
+    let (series, rest) = rayon::join(
+        || write_timeseries(dir, &result.recorder, scenario.output_format()),
+        || write_summary_and_figures(dir, scenario, result, plots),
+    );
+    series?;
+    rest
+}
+
+fn write_summary_and_figures(
+    dir: &Path,
+    scenario: &Scenario,
+    result: &RunResult,
+    plots: bool,
+) -> anyhow::Result<()> {
     let summary = dir.join("summary.json");
     let text = serde_json::to_string_pretty(&Summary::new(scenario, result))
         .context("cannot serialize the summary")?;

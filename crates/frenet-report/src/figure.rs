@@ -177,9 +177,11 @@ impl Figure {
             .map_err(|e| e.to_string())?;
         let areas = root.split_evenly((self.panels.len().max(1), 1));
         let mut plots = Vec::with_capacity(self.panels.len());
+        // The shared x range, scanned once for all panels.
+        let x_range = self.x_bounds();
         for (k, (panel, area)) in self.panels.iter().zip(areas.iter()).enumerate() {
             plots.push(
-                self.draw_panel(panel, area, &envelopes.0[k], vector)
+                self.draw_panel(panel, area, x_range, &envelopes.0[k], vector)
                     .map_err(|e| e.to_string())?,
             );
         }
@@ -213,10 +215,10 @@ impl Figure {
         &self,
         panel: &Panel,
         area: &DrawingArea<DB, Shift>,
+        (x0, x1): (f64, f64),
         envelopes: &[Envelope],
         vector: bool,
     ) -> Result<PixelArea, DrawingAreaErrorKind<DB::ErrorType>> {
-        let (x0, x1) = self.x_bounds();
         let (y0, y1) = panel.y_range.unwrap_or_else(|| {
             let mut lo = f64::INFINITY;
             let mut hi = f64::NEG_INFINITY;

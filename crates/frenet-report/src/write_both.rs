@@ -13,6 +13,12 @@ pub type DrawPng<'a> = &'a dyn Fn(&DrawingArea<BitMapBackend, Shift>) -> Result<
 /// Draws a figure on an SVG area.
 pub type DrawSvg<'a> = &'a dyn Fn(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>;
 
+thread_local! {
+    /// The pixels of the figure being drawn, kept for the next one on the same thread: a
+    /// fresh 3 MB buffer per figure cost ~800 page faults each (issue 17).
+    static PIXELS: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// Draws with `draw` into `dir/<stem>.png` and with `draw_svg` into `dir/<stem>.svg`.
 pub fn write_both(
     dir: &Path,
@@ -28,15 +34,16 @@ pub fn write_both(
         file: file.display().to_string(),
         message: e,
     };
-    {
-        let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    PIXELS.with_borrow_mut(|rgb| -> Result<(), PlotError> {
+        rgb.clear();
+        rgb.resize(size.0 as usize * size.1 as usize * 3, 255);
         {
-            let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+            let root = BitMapBackend::with_buffer(rgb, size).into_drawing_area();
             draw(&root).map_err(|e| err(&png, e))?;
             root.present().map_err(|e| err(&png, e.to_string()))?;
         }
-        encode_png(&png, size, &rgb).map_err(|e| err(&png, e))?;
-    }
+        encode_png(&png, size, rgb).map_err(|e| err(&png, e))
+    })?;
     {
         let root = SVGBackend::new(&svg, size).into_drawing_area();
         draw_svg(&root).map_err(|e| err(&svg, e))?;

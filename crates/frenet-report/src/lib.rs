@@ -9,6 +9,7 @@ pub mod figure;
 pub mod font;
 pub mod path3d;
 pub mod sweep_plots;
+pub mod text_cache;
 pub mod ticks;
 pub mod write_both;
 

@@ -7,9 +7,10 @@ use plotters::prelude::*;
 
 use crate::PlotError;
 use crate::font::ensure_registered;
+use crate::text_cache::CachedText;
 
 /// Draws a figure on a bitmap area.
-pub type DrawPng<'a> = &'a dyn Fn(&DrawingArea<BitMapBackend, Shift>) -> Result<(), String>;
+pub type DrawPng<'a> = &'a dyn Fn(&DrawingArea<CachedText, Shift>) -> Result<(), String>;
 /// Draws a figure on an SVG area.
 pub type DrawSvg<'a> = &'a dyn Fn(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>;
 
@@ -38,7 +39,7 @@ pub fn write_both(
         rgb.clear();
         rgb.resize(size.0 as usize * size.1 as usize * 3, 255);
         {
-            let root = BitMapBackend::with_buffer(rgb, size).into_drawing_area();
+            let root = CachedText(BitMapBackend::with_buffer(rgb, size)).into_drawing_area();
             draw(&root).map_err(|e| err(&png, e))?;
             root.present().map_err(|e| err(&png, e.to_string()))?;
         }

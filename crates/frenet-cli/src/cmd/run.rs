@@ -139,6 +139,8 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
 }
 
 /// Writes the time series (timeseries.csv or .parquet), summary.json and the figures into `dir`.
+// Its own symbol, for tools/bench-output.sh's split of the instructions under callgrind.
+#[inline(never)]
 pub fn write_results(
     dir: &Path,
     scenario: &Scenario,

@@ -3,7 +3,7 @@
 //! figure, whose tick labels and axis names repeat, written twice (the second time every text
 //! comes from the cache) and decoded, against `Figure::render_rgb` on the plain bitmap backend.
 
-use frenet_report::{Band, Figure, LineStyle, Panel, Series};
+use frenet_report::{Band, Figure, LineStyle, Marker, Panel, Series};
 
 fn figure() -> Figure {
     let x: Vec<f64> = (0..2001).map(|i| i as f64 * 1e-3).collect();
@@ -29,6 +29,12 @@ fn figure() -> Figure {
         x_label: "t [s]".into(),
         panels: vec![panel(1.0), panel(2.0)],
         x_range: None,
+        // A marker's label is drawn in every panel: the same text again.
+        markers: vec![Marker {
+            x: 1.5,
+            label: "diverged".into(),
+            color: 1,
+        }],
     }
 }
 

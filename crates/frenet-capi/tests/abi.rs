@@ -639,7 +639,14 @@ fn the_udp_client_talks_to_arm_sims_server() {
     let addr = sock.local_addr().unwrap();
     let plant = frenet_rt::plant::PlantSim::from_scenario(&sc);
     let server = std::thread::spawn(move || {
-        frenet_rt::udp::serve(&sock, plant, 1e-3, std::time::Duration::from_secs(5)).unwrap()
+        frenet_rt::udp::serve(
+            &sock,
+            plant,
+            1e-3,
+            std::time::Duration::from_secs(5),
+            frenet_rt::faults::SimFaults::default(),
+        )
+        .unwrap()
     });
     let a = CString::new(addr.to_string()).unwrap();
     let mut r = null_mut();

@@ -149,6 +149,103 @@ fn refusals() {
     assert!(format!("{:#}", r.unwrap_err()).contains("expected sim or udp://"));
     let (r, _) = frenet(&["live", &sc, "--robot", "udp://127.0.0.1:9", "--drop", "0.1"]);
     assert!(format!("{:#}", r.unwrap_err()).contains("sim backend"));
+    let (r, _) = frenet(&["live", &sc, "--robot", "sim", "--stall-for", "-1"]);
+    assert!(format!("{:#}", r.unwrap_err()).contains("--stall-for: expected a number in [0, 60]"));
+    let (r, _) = frenet(&["arm-sim", "--udp", "127.0.0.1:9", "--drop", "1.5"]);
+    assert!(
+        format!("{:#}", r.unwrap_err()).contains("--drop: expected a number in [0, 1], found 1.5")
+    );
     let (r, _) = frenet(&["arm-sim", "--udp", "0.0.0.0:9000"]);
     assert!(format!("{:#}", r.unwrap_err()).contains("loopback"));
+}
+
+/// A fault across the process boundary: `frenet arm-sim --stall-at 0.2 --stall-for 0.5` sends
+/// no state for 0.5 s from 0.2 s after the hello; `frenet live` trips `stale-state` 20 ticks
+/// into the stall, its log has one row per tick up to the trip (and its two closing lines), every command logged is within
+/// the torque and rate limits of its live.json, and the arm ends in its hold.
+#[test]
+fn an_arm_sim_stall_trips_stale_state_over_udp() {
+    let dir = tmp("stall");
+    let out = dir.join("live");
+    let sc = scenario_file();
+    let port = std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr = format!("127.0.0.1:{port}");
+    let mut arm = std::process::Command::new(env!("CARGO_BIN_EXE_frenet"))
+        .args(["arm-sim", "--udp", &addr, "--scenario", &sc, "--idle", "1"])
+        .args(["--stall-at", "0.2", "--stall-for", "0.5"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    let url = format!("udp://{addr}");
+    let (r, text) = frenet(&[
+        "live",
+        &sc,
+        "--robot",
+        &url,
+        "--duration",
+        "1",
+        "--realtime",
+        "off",
+        "--torque-rate",
+        "1e6",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let status = arm.wait().unwrap();
+    assert!(status.success());
+    assert!(matches!(r, Ok(3)), "{r:?} {text}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("live.json")).unwrap()).unwrap();
+    assert_eq!(json["stop"]["reason"], "stale-state", "{json}");
+    // The stall starts 0.2 s after the hello (sent just before the loop's t = 0); 20 ticks on.
+    let t_trip = json["stop"]["t"].as_f64().unwrap();
+    assert!((0.15..0.45).contains(&t_trip), "tripped at {t_trip} s");
+    let trip_tick = json["stop"]["tick"].as_u64().unwrap() as usize;
+    // Without a usable state the trip's tick sends nothing (a comment line in the log) and the
+    // arm goes to its hold at once: one row per law tick before it, then nothing.
+    assert_eq!(json["stop"]["stop_ticks"], 1, "{json}");
+    assert_eq!(json["ticks"].as_u64().unwrap() as usize, trip_tick + 1);
+    let log = Table::read_csv(&out.join("log.csv")).unwrap();
+    assert_eq!(log.rows(), trip_tick, "one row per tick up to the trip");
+    let text = std::fs::read_to_string(out.join("log.csv")).unwrap();
+    let last: Vec<&str> = text.lines().rev().take(3).collect();
+    assert_eq!(last[0], "# log rows dropped: 0");
+    assert!(last[1].starts_with("# stop: stale-state"), "{}", last[1]);
+    assert!(last[2].starts_with("# non-finite row: "), "{}", last[2]);
+    let (t, stopping) = (log.col("t"), log.col("stopping"));
+    for k in 0..log.rows() {
+        assert_eq!(stopping[k] != 0.0, k >= trip_tick, "row {k}: stopping flag");
+        assert!(k == 0 || t[k] > t[k - 1], "row {k}: t {}", t[k]);
+    }
+    let lim = |name: &str| -> Vec<f64> {
+        json["guards"][name]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap_or(f64::INFINITY))
+            .collect()
+    };
+    let (torque, rate) = (lim("torque_limit"), lim("torque_rate"));
+    for (i, (l, r)) in torque.iter().zip(&rate).enumerate() {
+        let u = log.col(&format!("u{}", i + 1));
+        for k in 0..log.rows() {
+            assert!(
+                u[k].is_finite() && u[k].abs() <= l * (1.0 + 1e-12),
+                "row {k} u{}",
+                i + 1
+            );
+            // The guard's Δt is measured between sends; the logged t's differ from it by the
+            // read and the law's time, well under a millisecond.
+            assert!(k == 0 || (u[k] - u[k - 1]).abs() <= r * (t[k] - t[k - 1] + 1e-3));
+        }
+    }
+    let mut arm_out = String::new();
+    std::io::Read::read_to_string(&mut arm.stdout.take().unwrap(), &mut arm_out).unwrap();
+    assert!(arm_out.contains("ended in its hold"), "{arm_out}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }

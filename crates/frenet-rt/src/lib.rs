@@ -3,11 +3,13 @@
 //! controller's discrete update with the measured step, per-tick timing), the [`guards`] on
 //! every state and command with a bounded stop, logs through a bounded queue to a writer thread
 //! ([`log`]), and the backends: [`sim`] (frenet's plant in real time in its own thread, with
-//! injected latency, jitter, dropped and late packets), [`lockstep`] (the plant advanced one
+//! injected latency, jitter, dropped and late packets and stalls: [`faults`], also served by
+//! `frenet arm-sim`), [`lockstep`] (the plant advanced one
 //! period per command, for tests with a [`FakeClock`]) and [`udp`] (the datagram protocol of
 //! `frenet arm-sim`).
 
 pub mod clock;
+pub mod faults;
 pub mod guards;
 pub mod lockstep;
 pub mod log;

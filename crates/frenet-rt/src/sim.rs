@@ -1,9 +1,8 @@
 //! The `sim` backend: the scenario's plant advancing in real time in its own thread, one
 //! period per step at absolute deadlines, holding the newest command. Its state packets reach
-//! the loop through an injected channel: a fixed latency, uniform jitter, dropped packets and
-//! late ones (delayed by `late_by`), each drawn from a seeded generator.
+//! the loop through [`FaultyLink`] (crate::faults): a fixed latency, uniform jitter, dropped
+//! packets, late ones (delayed by `late_by`) and a stall, drawn from a seeded generator.
 
-use std::collections::VecDeque;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
@@ -14,21 +13,8 @@ use frenet_sim::Scenario;
 use crate::plant::PlantSim;
 use crate::robot::{Robot, RobotState};
 
-/// Faults injected into the state packets.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SimFaults {
-    /// Every packet's delay [s].
-    pub latency: f64,
-    /// Plus a uniform delay in [0, jitter] [s].
-    pub jitter: f64,
-    /// Probability that a packet is lost.
-    pub drop: f64,
-    /// Probability that a packet is late by `late_by` more [s] (it then arrives after newer
-    /// ones, and the loop ignores it as out of order).
-    pub late: f64,
-    pub late_by: f64,
-    pub seed: u64,
-}
+use crate::faults::FaultyLink;
+pub use crate::faults::SimFaults;
 
 #[derive(Debug)]
 struct Shared {
@@ -46,16 +32,6 @@ pub struct SimRobot {
     shared: Arc<Shared>,
     n: usize,
     thread: Option<JoinHandle<()>>,
-}
-
-/// splitmix64: a small seeded generator for the fault draws (not for anything else).
-fn uniform(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64
 }
 
 impl SimRobot {
@@ -99,12 +75,8 @@ impl SimRobot {
 
 fn plant_thread(mut plant: PlantSim, sh: Arc<Shared>, period: f64, f: SimFaults) {
     let n = plant.n();
-    let mut rng = f.seed ^ 0x5EED;
     let mut u = vec![0.0; n];
-    // Packets in flight: (release time, packet), bounded by a second of packets.
-    let cap = ((1.0 + f.latency + f.jitter + f.late_by) / period).ceil() as usize + 4;
-    let mut flight: VecDeque<(f64, RobotState)> = VecDeque::with_capacity(cap);
-    let mut spare: Vec<RobotState> = (0..cap).map(|_| RobotState::new(n)).collect();
+    let mut link = FaultyLink::new(n, period, f);
     let start = Instant::now();
     let mut k: u64 = 0;
     while !sh.quit.load(Ordering::Relaxed) {
@@ -132,32 +104,14 @@ fn plant_thread(mut plant: PlantSim, sh: Arc<Shared>, period: f64, f: SimFaults)
         }
         k = now_k;
         let now = start.elapsed().as_secs_f64();
-        let mut pkt = spare.pop().unwrap_or_else(|| RobotState::new(n));
-        plant.packet(&mut pkt);
-        let dropped = uniform(&mut rng) < f.drop;
-        let mut delay = f.latency + f.jitter * uniform(&mut rng);
-        if uniform(&mut rng) < f.late {
-            delay += f.late_by;
-        }
-        if dropped || flight.len() >= cap {
-            spare.push(pkt);
-        } else {
-            // Kept sorted by release time: a late packet is overtaken by newer ones.
-            let at = now + delay;
-            let i = flight.partition_point(|(r, _)| *r <= at);
-            flight.insert(i, (at, pkt));
-        }
-        while flight.front().is_some_and(|(r, _)| *r <= now) {
-            let (_, p) = flight.pop_front().expect("checked");
-            {
-                let mut s = sh.state.lock().unwrap_or_else(|p| p.into_inner());
-                // The loop sees the newest packet by arrival; an older seq arriving late still
-                // replaces it, as a real socket would deliver it (the loop ignores it by seq).
-                s.1.copy_from(&p);
-                s.0 = true;
-            }
-            spare.push(p);
-        }
+        link.send(now, |pkt| plant.packet(pkt));
+        link.deliver(now, |p| {
+            let mut s = sh.state.lock().unwrap_or_else(|p| p.into_inner());
+            // The loop sees the newest packet by arrival; an older seq arriving late still
+            // replaces it, as a real socket would deliver it (the loop ignores it by seq).
+            s.1.copy_from(p);
+            s.0 = true;
+        });
     }
 }
 

@@ -12,6 +12,7 @@
 use std::net::{SocketAddr, UdpSocket};
 use std::time::{Duration, Instant};
 
+use crate::faults::{FaultyLink, SimFaults};
 use crate::plant::PlantSim;
 use crate::robot::{Robot, RobotState};
 
@@ -285,22 +286,26 @@ pub struct ServeReport {
 
 /// Serves `plant` on `sock` every `period` seconds: waits for a client's hello, then sends a
 /// state each period, holds its newest torque command (the plant in its own hold until the
-/// first), and ends on bye or after `idle` seconds without a datagram from the client.
+/// first), and ends on bye or after `idle` seconds without a datagram from the client. The
+/// states go through `faults` ([`FaultyLink`], as the `sim` backend's), on a clock that starts
+/// at the client's first hello.
 pub fn serve(
     sock: &UdpSocket,
     mut plant: PlantSim,
     period: f64,
     idle: Duration,
+    faults: SimFaults,
 ) -> std::io::Result<ServeReport> {
     let n = plant.n();
     sock.set_nonblocking(true)?;
     let mut rep = ServeReport::default();
     let mut rx = vec![0u8; command_len(n) + 64];
     let mut tx = vec![0u8; state_len(n)];
-    let mut st = RobotState::new(n);
     let mut u = vec![0.0; n];
     let mut cmd = vec![0.0; n];
     let mut peer: Option<SocketAddr> = None;
+    let mut link = FaultyLink::new(n, period, faults);
+    let mut hello: Option<Instant> = None;
     let mut commanded = false;
     let mut last_heard = Instant::now();
     let start = Instant::now();
@@ -322,7 +327,9 @@ pub fn serve(
                         peer = Some(from);
                         rep.commands += 1;
                         match mode {
-                            Mode::Hello => {}
+                            Mode::Hello => {
+                                hello.get_or_insert_with(Instant::now);
+                            }
                             Mode::Torque => {
                                 u.copy_from_slice(&cmd);
                                 commanded = true;
@@ -351,13 +358,16 @@ pub fn serve(
                 plant.idle(period);
             }
         }
-        if let Some(p) = peer {
-            plant.packet(&mut st);
-            encode_state(&st, &mut tx);
-            // The client may be gone for a moment: the idle timeout ends the serving.
-            if sock.send_to(&tx, p).is_ok() {
-                rep.states_sent += 1;
-            }
+        if let (Some(p), Some(h)) = (peer, hello) {
+            let now = h.elapsed().as_secs_f64();
+            link.send(now, |st| plant.packet(st));
+            link.deliver(now, |st| {
+                encode_state(st, &mut tx);
+                // The client may be gone for a moment: the idle timeout ends the serving.
+                if sock.send_to(&tx, p).is_ok() {
+                    rep.states_sent += 1;
+                }
+            });
         }
     }
 }

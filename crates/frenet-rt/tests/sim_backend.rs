@@ -54,6 +54,7 @@ fn latency_jitter_drops_and_late_packets_are_ridden_through() {
             late: 0.02,
             late_by: 3e-3,
             seed: 7,
+            ..SimFaults::default()
         },
     );
     assert_eq!(o.reason, StopReason::Completed, "{}", o.trip);

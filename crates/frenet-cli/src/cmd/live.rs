@@ -68,25 +68,71 @@ pub struct LiveArgs {
     /// The ‖e_d‖ bound [m].
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.05)]
     pub e_d_max: f64,
-    /// sim backend: state packet latency [s].
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
-    pub latency: f64,
-    /// sim backend: uniform extra delay in [0, JITTER] [s].
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
-    pub jitter: f64,
-    /// sim backend: probability that a state packet is lost.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
-    pub drop: f64,
-    /// sim backend: probability that a state packet is late by --late-by.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
-    pub late: f64,
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.005)]
-    pub late_by: f64,
-    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
-    pub seed: u64,
+    /// The sim backend's faults on its state packets (for udp: arm-sim's own flags).
+    #[command(flatten)]
+    pub faults: FaultArgs,
     /// The CPU the loop is pinned to [default: the last one].
     #[arg(long, allow_negative_numbers = true)]
     pub cpu: Option<usize>,
+}
+
+/// The faults injected into the arm's state packets (frenet_rt::faults), the same for the
+/// `sim` backend of `frenet live` and for `frenet arm-sim`.
+#[derive(Debug, Args)]
+pub struct FaultArgs {
+    /// State packet latency [s].
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    pub latency: f64,
+    /// Uniform extra delay in [0, JITTER] [s].
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    pub jitter: f64,
+    /// Probability that a state packet is lost.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    pub drop: f64,
+    /// Probability that a state packet is late by --late-by.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    pub late: f64,
+    /// The extra delay of a late packet [s].
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.005)]
+    pub late_by: f64,
+    /// Seed of the fault draws.
+    #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
+    pub seed: u64,
+    /// A stall: no state packet is sent from STALL_AT [s] on the arm's clock (from its start;
+    /// arm-sim: from the client's hello) …
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    pub stall_at: f64,
+    /// … for this long [s] (0: no stall).
+    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    pub stall_for: f64,
+}
+
+impl FaultArgs {
+    /// The faults, refused out of range with the flag's name.
+    fn faults(&self) -> anyhow::Result<SimFaults> {
+        let f = SimFaults {
+            latency: self.latency,
+            jitter: self.jitter,
+            drop: self.drop,
+            late: self.late,
+            late_by: self.late_by,
+            seed: self.seed,
+            stall_at: self.stall_at,
+            stall: self.stall_for,
+        };
+        frenet_rt::faults::validate(&f).map_err(anyhow::Error::msg)?;
+        Ok(f)
+    }
+
+    fn any(&self) -> bool {
+        [
+            self.latency,
+            self.jitter,
+            self.drop,
+            self.late,
+            self.stall_for,
+        ] != [0.0; 5]
+    }
 }
 
 #[derive(Debug, Args)]
@@ -101,6 +147,9 @@ pub struct ArmSimArgs {
     /// End after this long without a datagram from the client [s].
     #[arg(long, allow_negative_numbers = true, default_value_t = 5.0)]
     pub idle: f64,
+    /// The faults on the states it sends (as `frenet live --robot sim`'s).
+    #[command(flatten)]
+    pub faults: FaultArgs,
 }
 
 /// The process's SIGINT flag (one handler per process).
@@ -117,40 +166,17 @@ fn interrupt_flag() -> Arc<AtomicBool> {
     .clone()
 }
 
-fn positive_or_zero(name: &str, v: f64, max: f64) -> anyhow::Result<()> {
-    if !(v.is_finite() && (0.0..=max).contains(&v)) {
-        bail!("--{name}: expected a number in [0, {max}], found {v}");
-    }
-    Ok(())
-}
-
 pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     let sc = crate::cmd::run::load_scenario(Some(&args.scenario), args.duration, &args.set)?;
     let period = frenet_sim::driven::scenario_period(&sc)
         .map_err(|m| anyhow::anyhow!("{}: {m}", args.scenario.display()))?;
-    for (name, v, max) in [
-        ("latency", args.latency, 1.0),
-        ("jitter", args.jitter, 1.0),
-        ("drop", args.drop, 1.0),
-        ("late", args.late, 1.0),
-        ("late-by", args.late_by, 1.0),
-    ] {
-        positive_or_zero(name, v, max)?;
-    }
+    let faults = args.faults.faults()?;
     if !(args.e_d_max.is_finite() && args.e_d_max > 0.0) {
         bail!(
             "--e-d-max: expected a positive number of metres, found {}",
             args.e_d_max
         );
     }
-    let faults = SimFaults {
-        latency: args.latency,
-        jitter: args.jitter,
-        drop: args.drop,
-        late: args.late,
-        late_by: args.late_by,
-        seed: args.seed,
-    };
     let cpu = args
         .cpu
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(0, |n| n.get() - 1));
@@ -163,8 +189,11 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         )
     } else if let Some(a) = args.robot.strip_prefix("udp://") {
         let addr = loopback(a).map_err(|m| anyhow::anyhow!("--robot {m}"))?;
-        if [args.latency, args.jitter, args.drop, args.late] != [0.0; 4] {
-            bail!("--latency/--jitter/--drop/--late are faults of the sim backend, not of udp");
+        if args.faults.any() {
+            bail!(
+                "--latency/--jitter/--drop/--late/--stall-for are faults of the sim backend; \
+                 give them to frenet arm-sim for udp"
+            );
         }
         Box::new(UdpRobot::connect(addr, sc.n()).with_context(|| format!("cannot reach {addr}"))?)
     } else {
@@ -348,6 +377,7 @@ pub fn arm_sim(args: ArmSimArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         None => Scenario::paper(),
     };
     let period = frenet_sim::driven::scenario_period(&sc).map_err(anyhow::Error::msg)?;
+    let faults = args.faults.faults()?;
     let sock = std::net::UdpSocket::bind(addr).with_context(|| format!("cannot bind {addr}"))?;
     // The arm's own controller runs at high priority on its own CPU where permitted (CPU 0;
     // `frenet live` pins its loop to the last one).
@@ -366,6 +396,7 @@ pub fn arm_sim(args: ArmSimArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         frenet_rt::plant::PlantSim::from_scenario(&sc),
         period,
         std::time::Duration::from_secs_f64(args.idle),
+        faults,
     )
     .context("serving")?;
     writeln!(

@@ -160,8 +160,8 @@ fn refusals() {
 }
 
 /// A fault across the process boundary: `frenet arm-sim --stall-at 0.2 --stall-for 0.5` sends
-/// no state for 0.5 s from 0.2 s after the hello; `frenet live` trips `stale-state` 20 ticks
-/// into the stall, its log has one row per tick up to the trip (and its two closing lines), every command logged is within
+/// no state for 0.5 s from 0.2 s after the hello; `frenet live --set guards.stale_periods=30`
+/// trips `stale-state` 30 ticks into the stall, its log has one row per tick up to the trip (and its two closing lines), every command logged is within
 /// the torque and rate limits of its live.json, and the arm ends in its hold.
 #[test]
 fn an_arm_sim_stall_trips_stale_state_over_udp() {
@@ -193,6 +193,8 @@ fn an_arm_sim_stall_trips_stale_state_over_udp() {
         "off",
         "--torque-rate",
         "1e6",
+        "--set",
+        "guards.stale_periods=30",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -202,7 +204,10 @@ fn an_arm_sim_stall_trips_stale_state_over_udp() {
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("live.json")).unwrap()).unwrap();
     assert_eq!(json["stop"]["reason"], "stale-state", "{json}");
-    // The stall starts 0.2 s after the hello (sent just before the loop's t = 0); 20 ticks on.
+    // The scenario's [guards] limit, set with --set, is the one the loop enforced.
+    assert_eq!(json["guards"]["stale_periods"], 30, "{json}");
+    assert_eq!(json["stop"]["value"], 30.0, "{json}");
+    // The stall starts 0.2 s after the hello (sent just before the loop's t = 0); 30 ticks on.
     let t_trip = json["stop"]["t"].as_f64().unwrap();
     assert!((0.15..0.45).contains(&t_trip), "tripped at {t_trip} s");
     let trip_tick = json["stop"]["tick"].as_u64().unwrap() as usize;

@@ -194,13 +194,43 @@ impl GuardConfig {
     }
 
     /// The scenario's guards: [`GuardConfig::for_model`] of its nominal model, with k_max from
-    /// its law (λ-tracking's `k_max`, else the default). `frenet live` and the C ABI.
+    /// its law (λ-tracking's `k_max`, else the default), then every limit its `[guards]`
+    /// section gives (validated there). `frenet live` and the C ABI.
     pub fn for_scenario(sc: &frenet_sim::Scenario) -> GuardConfig {
         let k_max = match sc.dynamic() {
             frenet_sim::scenario::DynamicLaw::LambdaTracking { k_max, .. } => *k_max,
             _ => None,
         };
-        GuardConfig::for_model(sc.model(), k_max)
+        let mut g = GuardConfig::for_model(sc.model(), k_max);
+        let s = sc.guards();
+        let set = |dst: &mut Vec<f64>, v: &Option<Vec<f64>>| {
+            if let Some(v) = v {
+                dst.clone_from(v);
+            }
+        };
+        set(&mut g.torque_limit, &s.torque_limit);
+        set(&mut g.torque_rate, &s.torque_rate);
+        set(&mut g.q_dot_limit, &s.q_dot_limit);
+        set(&mut g.stop_damping, &s.stop_damping);
+        if let Some(stop) = s.torque_stop {
+            g.torque_mode = if stop {
+                TorqueLimitMode::Stop
+            } else {
+                TorqueLimitMode::Clamp
+            };
+        }
+        g.q_margin = s.q_margin.unwrap_or(g.q_margin);
+        g.e_d_max = s.e_d_max.unwrap_or(g.e_d_max);
+        g.k_max = s.k_max.unwrap_or(g.k_max);
+        g.missed_in_row = s.missed_in_row.unwrap_or(g.missed_in_row);
+        g.missed_in_window = s.missed_in_window.unwrap_or(g.missed_in_window);
+        g.missed_window = s.missed_window.unwrap_or(g.missed_window);
+        g.stale_periods = s.stale_periods.unwrap_or(g.stale_periods);
+        g.max_seq_gap = s.max_seq_gap.unwrap_or(g.max_seq_gap);
+        g.still_q_dot = s.still_q_dot.unwrap_or(g.still_q_dot);
+        g.still_time = s.still_time.unwrap_or(g.still_time);
+        g.stop_timeout = s.stop_timeout.unwrap_or(g.stop_timeout);
+        g
     }
 
     /// The state guards: non-finite, position margin, velocity. Allocation-free.

@@ -35,6 +35,9 @@ pub struct ScenarioFile {
     pub simulation: SimulationSection,
     #[serde(default)]
     pub output: OutputSection,
+    /// The guards of `frenet live` and the C ABI (docs/realtime.md); unused by the simulator.
+    #[serde(default)]
+    pub guards: GuardsSection,
 }
 
 /// `[robot]`.
@@ -378,6 +381,134 @@ pub struct LimitsSection {
     pub min_sigma: Option<f64>,
 }
 
+/// `[guards]`: the limits of `frenet live`'s guards (frenet_rt::GuardConfig); every field
+/// optional, its default then from the model (docs/realtime.md).
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct GuardsSection {
+    /// |u_i| limit [N·m], a number or one per joint (default: the URDF effort).
+    pub torque_limit: Option<ScalarOrList>,
+    /// "clamp" (default) or "stop".
+    pub torque_mode: Option<String>,
+    /// |Δu_i| per second [N·m/s], a number or one per joint (default 1e4).
+    pub torque_rate: Option<ScalarOrList>,
+    /// Trip within this of a position limit [rad] (default 0.05).
+    pub q_margin: Option<f64>,
+    /// |q̇_i| limit [rad/s], a number or one per joint (default: the URDF velocity).
+    pub q_dot_limit: Option<ScalarOrList>,
+    /// ‖e_d‖ bound [m] (default 0.05).
+    pub e_d_max: Option<f64>,
+    /// K bound (default: the law's k_max, else 100).
+    pub k_max: Option<f64>,
+    /// Missed deadlines in a row (default 5) …
+    pub missed_in_row: Option<u32>,
+    /// … or this many (default 50) in the last `missed_window` ticks (default 1000).
+    pub missed_in_window: Option<u32>,
+    pub missed_window: Option<u32>,
+    /// Ticks without a new state (default 20).
+    pub stale_periods: Option<u32>,
+    /// Largest seq jump allowed, packets lost in between (default 10).
+    pub max_seq_gap: Option<u64>,
+    /// The bounded stop's damping D [N·m·s/rad], a number or one per joint (default 5 / 2).
+    pub stop_damping: Option<ScalarOrList>,
+    /// Still below this [rad/s] (default 0.01) …
+    pub still_q_dot: Option<f64>,
+    /// … for this long [s] (default 0.1);
+    pub still_time: Option<f64>,
+    /// the hold after this long at most [s] (default 2).
+    pub stop_timeout: Option<f64>,
+}
+
+/// `[guards]` validated: the lists expanded to one value per joint; `None` = the default.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct GuardsResolved {
+    pub torque_limit: Option<Vec<f64>>,
+    /// `Some(true)` for "stop".
+    pub torque_stop: Option<bool>,
+    pub torque_rate: Option<Vec<f64>>,
+    pub q_margin: Option<f64>,
+    pub q_dot_limit: Option<Vec<f64>>,
+    pub e_d_max: Option<f64>,
+    pub k_max: Option<f64>,
+    pub missed_in_row: Option<u32>,
+    pub missed_in_window: Option<u32>,
+    pub missed_window: Option<u32>,
+    pub stale_periods: Option<u32>,
+    pub max_seq_gap: Option<u64>,
+    pub stop_damping: Option<Vec<f64>>,
+    pub still_q_dot: Option<f64>,
+    pub still_time: Option<f64>,
+    pub stop_timeout: Option<f64>,
+}
+
+fn guards_section(g: &GuardsSection, n: usize) -> Result<GuardsResolved, (String, String)> {
+    let lst = |name: &str, v: &Option<ScalarOrList>| {
+        v.as_ref()
+            .map(|v| list(&format!("guards.{name}"), v, n, true))
+            .transpose()
+    };
+    let pos = |name: &str, v: Option<f64>| {
+        v.map(|x| positive(&format!("guards.{name}"), x))
+            .transpose()
+    };
+    let count = |name: &str, v: Option<u32>| match v {
+        Some(0) => Err((
+            format!("guards.{name}"),
+            "expected a positive whole number, found 0".to_string(),
+        )),
+        v => Ok(v),
+    };
+    let q_margin = match g.q_margin {
+        Some(x) if !(x.is_finite() && x >= 0.0) => {
+            return Err((
+                "guards.q_margin".into(),
+                format!("expected a non-negative finite number of radians, found {x}"),
+            ));
+        }
+        v => v,
+    };
+    let torque_stop = match g.torque_mode.as_deref() {
+        None => None,
+        Some("clamp") => Some(false),
+        Some("stop") => Some(true),
+        Some(other) => {
+            return Err((
+                "guards.torque_mode".into(),
+                format!("expected \"clamp\" or \"stop\", found \"{other}\""),
+            ));
+        }
+    };
+    let r = GuardsResolved {
+        torque_limit: lst("torque_limit", &g.torque_limit)?,
+        torque_stop,
+        torque_rate: lst("torque_rate", &g.torque_rate)?,
+        q_margin,
+        q_dot_limit: lst("q_dot_limit", &g.q_dot_limit)?,
+        e_d_max: pos("e_d_max", g.e_d_max)?,
+        k_max: pos("k_max", g.k_max)?,
+        missed_in_row: count("missed_in_row", g.missed_in_row)?,
+        missed_in_window: count("missed_in_window", g.missed_in_window)?,
+        missed_window: count("missed_window", g.missed_window)?,
+        stale_periods: count("stale_periods", g.stale_periods)?,
+        max_seq_gap: g.max_seq_gap,
+        stop_damping: lst("stop_damping", &g.stop_damping)?,
+        still_q_dot: pos("still_q_dot", g.still_q_dot)?,
+        still_time: pos("still_time", g.still_time)?,
+        stop_timeout: pos("stop_timeout", g.stop_timeout)?,
+    };
+    let (m, w) = (
+        r.missed_in_window.unwrap_or(50),
+        r.missed_window.unwrap_or(1000),
+    );
+    if m > w {
+        return Err((
+            "guards.missed_in_window".into(),
+            format!("expected at most missed_window = {w} missed deadlines, found {m}"),
+        ));
+    }
+    Ok(r)
+}
+
 /// `[output]`.
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -466,6 +597,8 @@ pub struct Scenario {
     pub(crate) joint_velocity_limit: Option<Vec<f64>>,
     /// The λ-tracking anti-windup against the plant's torque limits, if on.
     pub(crate) torque_anti_windup: bool,
+    /// `[guards]`, validated.
+    pub(crate) guards: GuardsResolved,
     /// The joint-space law of `[controller.dynamic]`.
     pub(crate) dynamic: DynamicLaw,
     pub(crate) duration: f64,
@@ -720,6 +853,11 @@ impl Scenario {
         self.integrator
     }
     /// Termination thresholds.
+    /// `[guards]` (for `frenet live` and the C ABI), validated; `None` fields take the defaults.
+    pub fn guards(&self) -> &GuardsResolved {
+        &self.guards
+    }
+
     pub fn limits(&self) -> Limits {
         self.limits
     }
@@ -1674,6 +1812,7 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         )?,
         min_sigma: positive("simulation.limits.min_sigma", lim.min_sigma.unwrap_or(1e-4))?,
     };
+    let guards = guards_section(&raw.guards, n)?;
     // [output]
     let every = positive("output.every", raw.output.every.unwrap_or(1e-3))?;
     if every > duration {
@@ -1934,6 +2073,7 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         orientation,
         joint_velocity_limit,
         torque_anti_windup,
+        guards,
         dynamic,
         duration,
         control,

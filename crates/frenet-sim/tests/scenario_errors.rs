@@ -390,3 +390,84 @@ fn bad_orientation_tasks_are_refused_with_the_field() {
         &["controller.kinematic.orientation", "computed-torque"],
     );
 }
+
+/// `[guards]` (frenet live's limits) set through the one override grammar (`--set`).
+fn with_guards(sets: &[&str]) -> Result<Scenario, String> {
+    let o: Vec<_> = sets
+        .iter()
+        .map(|s| frenet_sim::overrides::Override::parse(s).unwrap())
+        .collect();
+    Scenario::from_toml_with(PAPER_HELIX_TOML, "bad.toml", "bad", None, &o)
+        .map_err(|e| e.to_string())
+}
+
+#[test]
+fn guard_limits_are_validated_by_name() {
+    for (set, parts) in [
+        (
+            "guards.e_d_max=-1",
+            &["bad.toml: guards.e_d_max", "positive", "-1"][..],
+        ),
+        ("guards.torque_rate=0", &["guards.torque_rate", "positive"]),
+        (
+            "guards.torque_limit=[39, 39, 39, 39, 9, 9]",
+            &["guards.torque_limit", "7"],
+        ),
+        (
+            "guards.torque_limit=[39, 39, 39, 39, 9, 9, -9]",
+            &["guards.torque_limit[6]", "joint 7"],
+        ),
+        (
+            "guards.q_dot_limit=nan",
+            &["guards.q_dot_limit", "positive"],
+        ),
+        (
+            "guards.stop_damping=[5, 5, 5, 5, 2, 2, 0]",
+            &["guards.stop_damping[6]"],
+        ),
+        ("guards.q_margin=-0.1", &["guards.q_margin", "non-negative"]),
+        ("guards.k_max=0", &["guards.k_max", "positive"]),
+        (
+            "guards.torque_mode=halt",
+            &["guards.torque_mode", "\"clamp\" or \"stop\"", "halt"],
+        ),
+        (
+            "guards.missed_in_row=0",
+            &["guards.missed_in_row", "positive whole number"],
+        ),
+        ("guards.missed_window=0", &["guards.missed_window"]),
+        ("guards.stale_periods=0", &["guards.stale_periods"]),
+        ("guards.stale_periods=-3", &["guards", "stale_periods"]),
+        (
+            "guards.missed_in_window=2000",
+            &["guards.missed_in_window", "1000"],
+        ),
+        ("guards.still_time=0", &["guards.still_time", "positive"]),
+        (
+            "guards.still_q_dot=inf",
+            &["guards.still_q_dot", "positive"],
+        ),
+        (
+            "guards.stop_timeout=-2",
+            &["guards.stop_timeout", "positive"],
+        ),
+        ("guards.max_seq_gap=1.5", &["guards", "max_seq_gap"]),
+        ("guards.jitter=1", &["guards", "jitter"]),
+    ] {
+        let msg = with_guards(&[set])
+            .err()
+            .unwrap_or_else(|| panic!("{set} accepted"));
+        assert_names(&msg, parts);
+    }
+    // Accepted and resolved one value per joint.
+    let s = with_guards(&[
+        "guards.torque_rate=2e3",
+        "guards.stale_periods=7",
+        "guards.torque_mode=stop",
+    ])
+    .unwrap();
+    let g = s.guards();
+    assert_eq!(g.torque_rate.as_deref(), Some(&[2e3; 7][..]));
+    assert_eq!((g.stale_periods, g.torque_stop), (Some(7), Some(true)));
+    assert_eq!(with_guards(&[]).unwrap().guards(), &Default::default());
+}

@@ -59,15 +59,15 @@ pub struct LiveArgs {
     /// Scenario overrides FIELD=VALUE (as `frenet run --set`).
     #[arg(long)]
     pub set: Vec<String>,
-    /// Torques above the limit: clamped, or a stop.
-    #[arg(long, value_enum, default_value = "clamp")]
-    pub torque_limit: TorqueMode,
-    /// The torque-rate limit [N·m/s] on every joint [default: GuardConfig::for_model's].
+    /// Torques above the limit: clamped, or a stop [default: `guards.torque_mode`, else clamp].
+    #[arg(long, value_enum)]
+    pub torque_limit: Option<TorqueMode>,
+    /// The torque-rate limit [N·m/s] on every joint [default: `guards.torque_rate`, else 1e4].
     #[arg(long, allow_negative_numbers = true)]
     pub torque_rate: Option<f64>,
-    /// The ‖e_d‖ bound [m].
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.05)]
-    pub e_d_max: f64,
+    /// The ‖e_d‖ bound [m] [default: `guards.e_d_max`, else 0.05].
+    #[arg(long, allow_negative_numbers = true)]
+    pub e_d_max: Option<f64>,
     /// The sim backend's faults on its state packets (for udp: arm-sim's own flags).
     #[command(flatten)]
     pub faults: FaultArgs,
@@ -171,11 +171,10 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     let period = frenet_sim::driven::scenario_period(&sc)
         .map_err(|m| anyhow::anyhow!("{}: {m}", args.scenario.display()))?;
     let faults = args.faults.faults()?;
-    if !(args.e_d_max.is_finite() && args.e_d_max > 0.0) {
-        bail!(
-            "--e-d-max: expected a positive number of metres, found {}",
-            args.e_d_max
-        );
+    if let Some(e) = args.e_d_max
+        && !(e.is_finite() && e > 0.0)
+    {
+        bail!("--e-d-max: expected a positive number of metres, found {e}");
     }
     let cpu = args
         .cpu
@@ -208,11 +207,15 @@ pub fn live(args: LiveArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     };
     let staged = StagedDir::create(&dir, args.force, "live.json")?;
     let mut guards = GuardConfig::for_scenario(&sc);
-    guards.torque_mode = match args.torque_limit {
-        TorqueMode::Clamp => TorqueLimitMode::Clamp,
-        TorqueMode::Stop => TorqueLimitMode::Stop,
-    };
-    guards.e_d_max = args.e_d_max;
+    // The flags are shortcuts for --set guards.…, applied over the scenario's [guards].
+    match args.torque_limit {
+        Some(TorqueMode::Clamp) => guards.torque_mode = TorqueLimitMode::Clamp,
+        Some(TorqueMode::Stop) => guards.torque_mode = TorqueLimitMode::Stop,
+        None => {}
+    }
+    if let Some(e) = args.e_d_max {
+        guards.e_d_max = e;
+    }
     if let Some(r) = args.torque_rate {
         if r.is_nan() || r <= 0.0 {
             bail!("--torque-rate: expected a positive number of N·m/s, found {r}");

@@ -382,6 +382,37 @@ impl ClosedLoop {
         self.frame.s_mat().transpose() * self.r_tip()
     }
 
+    /// The constant half of [`ClosedLoop::cos_rel_angle`] for a fixed relative orientation R_0:
+    /// C = R_0 R_fᵀ, R_f the tip frame's fixed rotation in its body.
+    pub fn rel_angle_reference(&self, r_0: &Mat3) -> Mat3 {
+        r_0 * self.model.frame(self.tip).rot.transpose()
+    }
+
+    /// cos ∠(R̃ R_0ᵀ) = (tr(R̃ R_0ᵀ) − 1)/2 at the last evaluation, with `c` from
+    /// [`ClosedLoop::rel_angle_reference`], without forming R or R̃: with R = R_b R_f (the
+    /// carrying body's rotation in the evaluation's placements, the frame's fixed offset),
+    /// tr(Sᵀ R_b R_f R_0ᵀ) = Σ (Sᵀ R_b) ∘ C — one 3×3 product a step instead of two.
+    #[inline]
+    pub fn cos_rel_angle(&self, c: &Mat3) -> f64 {
+        let f = &self.frame;
+        // (SᵀR_b)_ij = s_i · r_j with s = (T, N, B) and r_j the columns of R_b.
+        let trace_with = |r: &Mat3| {
+            let mut trace = 0.0;
+            for j in 0..3 {
+                let r_j = r.column(j);
+                trace += c[(0, j)] * f.t.dot(&r_j)
+                    + c[(1, j)] * f.n.dot(&r_j)
+                    + c[(2, j)] * f.b.dot(&r_j);
+            }
+            trace
+        };
+        let trace = match self.model.frame(self.tip).body {
+            Some(b) => trace_with(&self.data.body_rot[b]),
+            None => trace_with(&Mat3::identity()),
+        };
+        0.5 * (trace - 1.0)
+    }
+
     /// The R_0 the orientation error columns are measured against: the controller's full goal
     /// when it gives one, else R̃(0) (docs/orientation.md).
     pub fn orientation_reference(&self) -> Mat3 {

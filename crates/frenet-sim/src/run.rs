@@ -90,8 +90,11 @@ impl Simulation {
             s_end: self.cl.path.domain().s_end,
             samples: 0,
             progress_every: (n_samples / 100).max(1),
-            r_rel0: self.cl.r_rel0,
-            r_ref: self.cl.orientation_reference(),
+            c_rel0: self.cl.rel_angle_reference(&self.cl.r_rel0),
+            c_ref: {
+                let r_ref = self.cl.orientation_reference();
+                (r_ref != self.cl.r_rel0).then(|| self.cl.rel_angle_reference(&r_ref))
+            },
             axis_goal,
         };
         let start = Instant::now();
@@ -231,8 +234,9 @@ struct Runner {
     samples: u64,
     progress_every: usize,
     /// R̃(0), the reference of the orientation error R_0, the axis goal (t, b): fixed per run.
-    r_rel0: Mat3,
-    r_ref: Mat3,
+    /// [`ClosedLoop::rel_angle_reference`] of R̃(0), and of the goal's R_0 when it differs.
+    c_rel0: Mat3,
+    c_ref: Option<Mat3>,
     axis_goal: Option<(Vec3, Vec3)>,
 }
 
@@ -250,19 +254,16 @@ impl Runner {
             &x[l.q()],
             o.sigma_min,
         );
-        // cos ∠(A Bᵀ) = (tr(A Bᵀ) − 1)/2 = (Σ A∘B − 1)/2: a trace, no log map, per step.
-        let r_rel = cl.r_rel();
-        let cos_to = |b: &Mat3| 0.5 * (r_rel.component_mul(b).sum() - 1.0);
-        let cos_axis = match &self.axis_goal {
-            Some((t, b)) => (r_rel * t).dot(b),
-            None => f64::NAN,
-        };
-        let cos_drift = cos_to(&self.r_rel0);
+        // cos ∠(A Bᵀ) = (tr(A Bᵀ) − 1)/2: a trace, no log map, per step.
+        let cos_drift = cl.cos_rel_angle(&self.c_rel0);
         // Without a given R_0 the error is the drift (one trace, not two).
-        let cos_error = if self.r_ref == self.r_rel0 {
-            cos_drift
-        } else {
-            cos_to(&self.r_ref)
+        let cos_error = match &self.c_ref {
+            Some(c) => cl.cos_rel_angle(c),
+            None => cos_drift,
+        };
+        let cos_axis = match &self.axis_goal {
+            Some((t, b)) => (cl.r_rel() * t).dot(b),
+            None => f64::NAN,
         };
         self.metrics
             .orientation

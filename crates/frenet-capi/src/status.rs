@@ -115,3 +115,102 @@ pub extern "C" fn frenet_last_error() -> *const c_char {
     // The CString stays in the thread-local until the next error replaces it.
     p.unwrap_or(EMPTY.as_ptr())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::CStr;
+
+    fn last_error() -> String {
+        // SAFETY: frenet_last_error never returns NULL; the text lives until the next error on
+        // this thread, and is copied here at once.
+        unsafe { CStr::from_ptr(frenet_last_error()) }
+            .to_str()
+            .unwrap()
+            .to_string()
+    }
+
+    /// A panic in an entry point's body (a bug) comes back as ERR_PANIC (−6, the header's
+    /// FRENET_STATUS_ERR_PANIC), with frenet_last_error naming the function and the panic's
+    /// message, for both payload types `panic!` makes; it does not unwind out of `ffi`.
+    #[test]
+    fn a_panic_in_a_body_is_err_panic_and_says_so() {
+        let s = ffi("frenet_test_entry", || panic!("index out of range"));
+        assert_eq!(s, FrenetStatus::ErrPanic);
+        assert_eq!(s as i32, -6);
+        assert_eq!(
+            last_error(),
+            "frenet_test_entry: internal error (a bug in frenet, please report it): index out \
+             of range"
+        );
+        let joint = 8;
+        let s = ffi("frenet_other_entry", || panic!("joint {joint} of 7"));
+        assert_eq!(s, FrenetStatus::ErrPanic);
+        assert!(
+            last_error().ends_with("please report it): joint 8 of 7"),
+            "{}",
+            last_error()
+        );
+        // A payload that is no string still says it was a panic.
+        let s = ffi("frenet_third_entry", || std::panic::panic_any(42_u32));
+        assert_eq!(s, FrenetStatus::ErrPanic);
+        assert!(
+            last_error().ends_with("please report it): a panic"),
+            "{}",
+            last_error()
+        );
+    }
+
+    /// The other two outcomes of the wrapper: an error keeps its status and its message; a
+    /// success returns its status and leaves the last error as it was.
+    #[test]
+    fn errors_and_successes_through_the_wrapper() {
+        let s = ffi("frenet_test_entry", || {
+            Err(Error::new(
+                FrenetStatus::ErrLength,
+                "q: length 6, expected 7",
+            ))
+        });
+        assert_eq!(s, FrenetStatus::ErrLength);
+        assert_eq!(last_error(), "frenet_test_entry: q: length 6, expected 7");
+        assert_eq!(
+            ffi("frenet_ok", || Ok(FrenetStatus::Tripped)),
+            FrenetStatus::Tripped
+        );
+        assert_eq!(last_error(), "frenet_test_entry: q: length 6, expected 7");
+    }
+
+    /// Every `extern "C"` function of the crate runs its body inside `ffi` (or, for the two that
+    /// return a pointer, inside its own `catch_unwind`): the test above then covers them all.
+    #[test]
+    fn every_entry_point_catches_panics() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/src");
+        let mut entries = 0;
+        for f in std::fs::read_dir(dir).unwrap() {
+            let path = f.unwrap().path();
+            let text = std::fs::read_to_string(&path).unwrap();
+            let mut rest = text.as_str();
+            while let Some(i) = rest.find("extern \"C\" fn ") {
+                rest = &rest[i + 14..];
+                let name: String = rest
+                    .chars()
+                    .take_while(|c| c.is_alphanumeric() || *c == '_')
+                    .collect();
+                // The body: from the signature's `{` to the first line that closes it.
+                let body = &rest[rest.find('{').unwrap()..];
+                let body = &body[..body.find("\n}").unwrap()];
+                let first = body.lines().nth(1).unwrap_or("").trim_start();
+                let wrapped =
+                    first.starts_with(&format!("ffi(\"{name}\"")) || body.contains("catch_unwind(");
+                assert!(
+                    wrapped,
+                    "{}: {name} does not run inside ffi",
+                    path.display()
+                );
+                entries += 1;
+            }
+        }
+        // The ABI's 29 functions of today (frenet.h): a scan that found none would prove nothing.
+        assert!(entries >= 29, "{entries} entry points found");
+    }
+}

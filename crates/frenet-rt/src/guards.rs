@@ -133,7 +133,8 @@ pub struct GuardConfig {
     pub missed_window: u32,
     /// Trip after this many ticks without a new state packet.
     pub stale_periods: u32,
-    /// Trip when the state's seq jumps by more than this (packets lost in between).
+    /// Trip when more than this many packets were lost between two fresh states (the seq jump
+    /// less the packets received in between, [`crate::Robot::received`]).
     pub max_seq_gap: u64,
     /// The stop's joint damping D [N·m·s/rad]: u = ĝ(q) − D q̇.
     pub stop_damping: Vec<f64>,
@@ -150,8 +151,12 @@ impl GuardConfig {
     /// given), velocity = URDF velocity, positions = URDF limits; torque rate 10⁴ N·m/s (10 N·m
     /// per 1 ms tick; the paper's law reaches 5.7·10³ on the Gen3 in a live sim run, libfranka's
     /// 10³ trips in its first 0.1 s); margin 0.05 rad; ‖e_d‖ ≤ 0.05 m; K ≤ `k_max` (the law's, else 100);
-    /// 5 missed deadlines in a row or 50 in 1000 ticks; stale after 20 ticks; seq gaps above
-    /// 10; stop damping 5 N·m·s/rad (large joints) / 2 (small, effort < 20 N·m), still below
+    /// 2 missed deadlines in a row (so that the law never ticks with a measured step of 3
+    /// periods or more: held that long, its velocity feedback K·k_d on the wrist's inertia is
+    /// past its one-step stability limit 2(M_ii + armature)/(K·k_d), 3.3 ms at the K = 24.4 that
+    /// paper-experiment-like.toml reaches; docs/realtime.md) or 50 in 1000 ticks; stale after
+    /// 20 ticks; more than 10 packets lost between two states; stop damping 5 N·m·s/rad
+    /// (large joints) / 2 (small, effort < 20 N·m), still below
     /// 0.01 rad/s for 0.1 s, at most 2 s.
     pub fn for_model(model: &Model, k_max: Option<f64>) -> GuardConfig {
         let j = model.joints();
@@ -172,7 +177,7 @@ impl GuardConfig {
             q_dot_limit: j.iter().map(|j| opt(j.velocity_limit)).collect(),
             e_d_max: 0.05,
             k_max: k_max.unwrap_or(100.0),
-            missed_in_row: 5,
+            missed_in_row: 2,
             missed_in_window: 50,
             missed_window: 1000,
             stale_periods: 20,

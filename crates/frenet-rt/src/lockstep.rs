@@ -39,6 +39,11 @@ impl Robot for LockstepSim {
         true
     }
 
+    fn received(&self) -> u64 {
+        // Every packet it made reaches the loop (its seq counts them).
+        self.state.seq
+    }
+
     fn send(&mut self, _seq: u64, u: &[f64]) {
         self.commands += 1;
         self.plant.step(u, self.period);

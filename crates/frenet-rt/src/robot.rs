@@ -58,6 +58,12 @@ pub trait Robot: Send {
     /// gaps from `state.seq`.
     fn read(&mut self, state: &mut RobotState) -> bool;
 
+    /// The state packets received so far that were newer than every one before (as of the
+    /// last `read`), those superseded before the loop read them included. The loop tells
+    /// packets lost (a sequence gap) from packets it slept through (its own missed deadlines)
+    /// by this count: lost = seq jump − packets received in between.
+    fn received(&self) -> u64;
+
     /// Sends the torque command u [N·m]; `seq` is the loop's tick number.
     fn send(&mut self, seq: u64, u: &[f64]);
 

@@ -12,7 +12,7 @@ use frenet_sim::DrivenController;
 
 use crate::clock::Clock;
 use crate::guards::{GuardConfig, StopReason, Trip};
-use crate::log::LogQueue;
+use crate::log::{LogQueue, RowNote};
 use crate::robot::{Robot, RobotState};
 use crate::timing::{TimingRecord, TimingSummary};
 
@@ -28,9 +28,9 @@ pub struct LiveSettings {
 #[derive(Clone, Debug)]
 pub struct LiveOutcome {
     /// Why it ended; `trip` has the details. `trip.tick` is the first tick of the bounded stop
-    /// (counted from 0, one log row each): the tick whose state or command tripped, or the one
-    /// after a tick that missed its deadline or found the log queue full (that tick's row is
-    /// the one lost).
+    /// (counted from 0, one log row each): the tick whose state or command tripped, the one
+    /// that woke after the deadlines it counted missed, or the one after a tick that missed its
+    /// deadline or found the log queue full (that tick's row is the one lost).
     pub reason: StopReason,
     pub trip: Trip,
     /// Ticks in all, and those of the bounded stop.
@@ -44,7 +44,8 @@ pub struct LiveOutcome {
 }
 
 /// The log's columns for `ctrl`: t, q1..n, q_dot1..n, u1..n (as sent), s, e_d1..3, the law's
-/// signals, tau1..n (measured), seq (the state's), late and latency [s], stopping (0 or 1).
+/// signals, tau1..n (measured), seq (the state's), late (wake − the deadline slept to) and
+/// latency (wake to the command sent) [s], stopping (0 or 1).
 pub fn log_columns(ctrl: &DrivenController) -> Vec<String> {
     let n = ctrl.n();
     let j = |p: &'static str| (1..=n).map(move |i| format!("{p}{i}"));
@@ -116,6 +117,7 @@ pub fn run_live(
     let mut have_last = false;
     let mut g = vec![0.0; n];
     let mut last_seq: Option<u64> = None;
+    let mut last_received = 0u64;
     let mut stale = 0u32;
     let mut missed_row = 0u32;
     let mut window = vec![false; gd.missed_window.max(1) as usize];
@@ -131,31 +133,70 @@ pub fn run_live(
     let mut k: u64 = 0;
     let mut ticks: u64 = 0;
     loop {
-        let deadline = t0 + k as f64 * period;
-        clock.sleep_until(deadline);
+        clock.sleep_until(t0 + k as f64 * period);
         let wake = clock.now();
         let t = wake - t0;
-        let late = wake - deadline;
-        got |= robot.read(&mut st);
-        let fresh = got && last_seq.is_none_or(|s| st.seq > s);
-        if fresh {
-            if let Some(s) = last_seq
-                && st.seq - s - 1 > gd.max_seq_gap
-                && tripped.is_none()
+        let late = wake - (t0 + k as f64 * period);
+        // Woken after later deadlines than the one slept to (a stall of the machine, or the
+        // last tick overran): those ticks never ran. Each is a missed deadline, counted here,
+        // before the law would tick with the long measured step; the tick runs as the newest
+        // deadline passed (no burst of late ticks).
+        // (From `late` alone, so that the log's `late` column gives the same count.)
+        let skipped = (late / period).floor().max(0.0) as u64;
+        if skipped > 0 {
+            timing.missed += skipped;
+            missed_row = missed_row.saturating_add(u32::try_from(skipped).unwrap_or(u32::MAX));
+            for j in k..k + skipped.min(window.len() as u64) {
+                let slot = (j % window.len() as u64) as usize;
+                missed_in_window += u32::from(!window[slot]);
+                window[slot] = true;
+            }
+            k += skipped;
+            if tripped.is_none()
+                && (missed_row >= gd.missed_in_row || missed_in_window >= gd.missed_in_window)
             {
+                // From this tick: the law never ticks with the stall as its step (it would
+                // extrapolate its states over it, and its command be held as long again).
                 tripped = Some(trip(
-                    StopReason::SequenceGap,
+                    StopReason::MissedDeadlines,
                     ticks,
                     t,
                     Some((
-                        StopReason::SequenceGap,
+                        StopReason::MissedDeadlines,
                         None,
-                        (st.seq - s - 1) as f64,
-                        gd.max_seq_gap as f64,
+                        f64::from(missed_row.max(missed_in_window)),
+                        f64::NAN,
                     )),
                 ));
             }
+        }
+        // Wake-up − this tick's deadline, in [0, T).
+        let late_in_tick = late - skipped as f64 * period;
+        got |= robot.read(&mut st);
+        let fresh = got && last_seq.is_none_or(|s| st.seq > s);
+        if fresh {
+            // The packets lost since the last fresh state: its seq jump less the packets
+            // received meanwhile (those the loop slept through were not lost: a stall of the
+            // loop is `missed-deadlines`, not a gap).
+            let received = robot.received();
+            if let Some(s) = last_seq {
+                let lost = (st.seq - s).saturating_sub(received.saturating_sub(last_received));
+                if lost > gd.max_seq_gap && tripped.is_none() {
+                    tripped = Some(trip(
+                        StopReason::SequenceGap,
+                        ticks,
+                        t,
+                        Some((
+                            StopReason::SequenceGap,
+                            None,
+                            lost as f64,
+                            gd.max_seq_gap as f64,
+                        )),
+                    ));
+                }
+            }
             last_seq = Some(st.seq);
+            last_received = received;
             stale = 0;
         } else {
             stale += 1;
@@ -218,6 +259,8 @@ pub fn run_live(
             }
         }
         let mut done = false;
+        // Why this tick's row is a comment line (it sent nothing), if it is one.
+        let mut note = (!got).then_some(RowNote::NoStateYet);
         if stopping {
             stop_ticks += 1;
             let since = tripped.map_or(t, |tr| tr.t);
@@ -259,11 +302,15 @@ pub fn run_live(
             } else {
                 // No usable state: no torque can be computed safely; the arm's hold at once.
                 done = true;
+                if got {
+                    note = tripped.map(|tr| RowNote::NoCommand(tr.reason));
+                }
             }
         }
         let end = clock.now();
         let latency = end - wake;
-        let missed = end > deadline + period;
+        // Its command after the next deadline (as the log's late and latency give it).
+        let missed = late_in_tick + latency > period;
         if missed {
             timing.missed += 1;
             missed_row += 1;
@@ -291,11 +338,12 @@ pub fn run_live(
         }
         let out = ctrl.out();
         let s = ctrl.s();
-        let pushed = log.push(|row| {
+        let pushed = log.push_noted(note, |row| {
             row[0] = t;
             row[1..1 + n].copy_from_slice(&st.q);
             row[1 + n..1 + 2 * n].copy_from_slice(&st.q_dot);
-            // A tick that sent nothing (its state or command tripped) logs the command as NaN.
+            // A tick that sent nothing (no state yet, or a stop without a usable state) logs
+            // the command as NaN, in a comment line saying why (`note`).
             if sent {
                 row[1 + 2 * n..1 + 3 * n].copy_from_slice(&u);
             } else {
@@ -327,13 +375,6 @@ pub fn run_live(
             break;
         }
         k += 1;
-        // More than a period behind: skip the deadlines already past (each counted missed)
-        // rather than run a burst of late ticks.
-        let behind = ((clock.now() - t0) / period).floor() as u64;
-        if behind > k {
-            timing.missed += behind - k;
-            k = behind;
-        }
     }
     let trip = tripped.expect("the loop ends only after a trip or the end");
     LiveOutcome {

@@ -18,7 +18,9 @@ pub use crate::faults::SimFaults;
 
 #[derive(Debug)]
 struct Shared {
-    state: Mutex<(bool, RobotState)>,
+    /// Whether a packet arrived, the newest by arrival, and the packets delivered newer than
+    /// every one before.
+    state: Mutex<(bool, RobotState, u64)>,
     command: Mutex<Vec<f64>>,
     /// Set by the first command: until then the arm is in its own hold (nothing moves).
     commanded: AtomicBool,
@@ -31,6 +33,7 @@ struct Shared {
 pub struct SimRobot {
     shared: Arc<Shared>,
     n: usize,
+    received: u64,
     thread: Option<JoinHandle<()>>,
 }
 
@@ -49,7 +52,7 @@ impl SimRobot {
         let mut first = RobotState::new(n);
         plant.packet(&mut first);
         let shared = Arc::new(Shared {
-            state: Mutex::new((true, first)),
+            state: Mutex::new((true, first, 1)),
             command: Mutex::new(vec![0.0; n]),
             commanded: AtomicBool::new(false),
             hold: AtomicBool::new(false),
@@ -68,6 +71,7 @@ impl SimRobot {
         Ok(SimRobot {
             shared,
             n,
+            received: 0,
             thread: Some(thread),
         })
     }
@@ -79,6 +83,7 @@ fn plant_thread(mut plant: PlantSim, sh: Arc<Shared>, period: f64, f: SimFaults)
     let mut link = FaultyLink::new(n, period, f);
     let start = Instant::now();
     let mut k: u64 = 0;
+    let mut newest = 1;
     while !sh.quit.load(Ordering::Relaxed) {
         let deadline = start + Duration::from_secs_f64((k + 1) as f64 * period);
         if let Some(wait) = deadline.checked_duration_since(Instant::now()) {
@@ -111,6 +116,10 @@ fn plant_thread(mut plant: PlantSim, sh: Arc<Shared>, period: f64, f: SimFaults)
             // replaces it, as a real socket would deliver it (the loop ignores it by seq).
             s.1.copy_from(p);
             s.0 = true;
+            if p.seq > newest {
+                newest = p.seq;
+                s.2 += 1;
+            }
         });
     }
 }
@@ -125,7 +134,12 @@ impl Robot for SimRobot {
         if s.0 && s.1.seq > state.seq {
             state.copy_from(&s.1);
         }
+        self.received = s.2;
         s.0
+    }
+
+    fn received(&self) -> u64 {
+        self.received
     }
 
     fn send(&mut self, _seq: u64, u: &[f64]) {

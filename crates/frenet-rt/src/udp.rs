@@ -199,6 +199,9 @@ pub struct UdpRobot {
     tx: Vec<u8>,
     scratch: RobotState,
     got: bool,
+    /// The newest seq received, and the packets received newer than every one before.
+    newest: u64,
+    received: u64,
     /// Datagrams refused (length, magic, version, joints, checksum).
     pub refused: u64,
 }
@@ -223,6 +226,8 @@ impl UdpRobot {
             tx: vec![0; command_len(n)],
             scratch: RobotState::new(n),
             got: false,
+            newest: 0,
+            received: 0,
             refused: 0,
         };
         r.command(0, Mode::Hello, &vec![0.0; n]);
@@ -249,12 +254,20 @@ impl Robot for UdpRobot {
                     if !self.got || self.scratch.seq > state.seq {
                         state.copy_from(&self.scratch);
                     }
+                    if !self.got || self.scratch.seq > self.newest {
+                        self.newest = self.scratch.seq;
+                        self.received += 1;
+                    }
                     self.got = true;
                 }
                 Err(_) => self.refused += 1,
             }
         }
         self.got
+    }
+
+    fn received(&self) -> u64 {
+        self.received
     }
 
     fn send(&mut self, seq: u64, u: &[f64]) {

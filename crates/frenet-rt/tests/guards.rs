@@ -24,6 +24,27 @@ fn non_finite_state() {
     // No usable state: the hold at once, no stop torque.
     assert_eq!(r.outcome.stop_ticks, 1);
     assert_eq!(r.robot.sent.len() as u64, AT);
+    // The trip's row says so: nothing sent, the arm's hold; its q3 the NaN received.
+    let row = noted_row(
+        &r,
+        "# no command sent (non-finite-state; no usable state, the arm's hold): ",
+    );
+    assert!(row[3].is_nan() && row[1].is_finite(), "{row:?}");
+}
+
+/// The one row written as a comment line starting with `prefix`, parsed (the tick's t first).
+fn noted_row(r: &Run, prefix: &str) -> Vec<f64> {
+    let noted: Vec<&str> = r.log.lines().filter(|l| l.starts_with(prefix)).collect();
+    assert_eq!(noted.len(), 1, "{}", r.log);
+    // Written as what happened, not as a non-finite row.
+    assert!(!r.log.contains("# non-finite row"), "{}", r.log);
+    let row = frenet_rt::log::commented_row(noted[0]).unwrap();
+    let row: Vec<f64> = row.split(',').map(|v| v.parse().unwrap()).collect();
+    assert!(
+        (row[0] - r.outcome.trip.tick as f64 * T).abs() < 1e-9,
+        "{row:?}"
+    );
+    row
 }
 
 #[test]
@@ -120,7 +141,69 @@ fn gain_k_above_k_max() {
 fn missed_deadlines_in_a_row() {
     let r = run(0.3, AT, Sabotage::None, StateFault::Slow(1.5), |_| {});
     check_stop(&r, StopReason::MissedDeadlines);
-    assert!(r.outcome.timing.missed >= 5);
+    // Every tick overruns: the default 2 in a row trips.
+    assert_eq!(r.outcome.trip.value, 2.0);
+    assert!(r.outcome.timing.missed >= 2);
+}
+
+/// A stall of the machine in the loop's sleep: tick AT wakes 12.5 periods late. The 12 deadlines
+/// it slept through are missed deadlines, counted at the wake-up, so `missed-deadlines` (2 in a
+/// row) trips at that tick before the law ticks: the law never runs with the 13.5-period step
+/// (it would advance its states over it, and on this stiff loop a held torque 13 ms long is
+/// unstable, docs/realtime.md).
+#[test]
+fn a_stall_in_the_sleep_trips_missed_deadlines_before_the_law_ticks_with_it() {
+    let r = run(
+        0.2,
+        AT,
+        Sabotage::None,
+        StateFault::SleepStall(12.5),
+        |_| {},
+    );
+    check_stop(&r, StopReason::MissedDeadlines);
+    let o = &r.outcome;
+    assert_eq!(o.trip.tick, AT, "{}", o.trip);
+    assert_eq!(o.trip.value, 12.0);
+    assert!(
+        (o.trip.t - (AT as f64 + 12.5) * T).abs() < 1e-9,
+        "{}",
+        o.trip
+    );
+    assert_eq!(o.timing.missed, 12);
+    let (h, rows) = rows(&r.log);
+    let (ti, si) = (0, h.iter().position(|c| c == "stopping").unwrap());
+    // The law's rows: ticks 0 … AT − 1, one period apart; the row of the late tick is the stop's.
+    for (k, row) in rows.iter().enumerate() {
+        assert_eq!(row[si] == 0.0, (k as u64) < AT, "row {k}");
+        if k > 0 && k < AT as usize {
+            assert!((row[ti] - rows[k - 1][ti] - T).abs() < 1e-9, "row {k}");
+        }
+    }
+    assert!((rows[AT as usize][ti] - (AT as f64 + 12.5) * T).abs() < 1e-9);
+}
+
+/// A stall shorter than `missed_in_row` periods: its deadlines are counted missed, the law
+/// ticks once with the longer step, the run goes on to its end. (With the default 2 in a row,
+/// a wake-up 1.5 periods late; raised to 5, one 3.5 periods late.)
+#[test]
+fn a_short_stall_is_counted_and_the_run_goes_on() {
+    for (stall, in_row) in [(1.5, 2), (3.5, 5)] {
+        let r = run(
+            0.2,
+            AT,
+            Sabotage::None,
+            StateFault::SleepStall(stall),
+            |g| g.missed_in_row = in_row,
+        );
+        check_stop(&r, StopReason::Completed);
+        let skipped = stall.floor() as u64;
+        assert_eq!(r.outcome.timing.missed, skipped);
+        let (_, rows) = rows(&r.log);
+        let step = rows[AT as usize][0] - rows[AT as usize - 1][0];
+        assert!((step - (stall + 1.0) * T).abs() < 1e-9, "{step}");
+        // Ticks run as the deadlines they woke at: 200 deadlines, `skipped` never ticked.
+        assert_eq!(r.outcome.trip.tick, 200 - skipped);
+    }
 }
 
 #[test]
@@ -145,6 +228,15 @@ fn stale_state() {
     check_stop(&r, StopReason::StaleState);
     // The packet of tick AT is new; 20 stale ones follow.
     assert_eq!(r.outcome.trip.tick, AT + 20);
+    // The trip's tick sent nothing (no fresh state for the stop): its row says that, with the
+    // last packet's q, q̇ (finite) and u NaN (n = 7: u1 is column 15).
+    let row = noted_row(
+        &r,
+        "# no command sent (stale-state; no usable state, the arm's hold): ",
+    );
+    assert!(row[1..15].iter().all(|v| v.is_finite()), "{row:?}");
+    assert!(row[15..22].iter().all(|v| v.is_nan()), "{row:?}");
+    assert_eq!(r.outcome.stop_ticks, 1);
 }
 
 #[test]
@@ -152,6 +244,15 @@ fn sequence_gap() {
     let r = run(0.2, AT, Sabotage::None, StateFault::SeqJump(20), |_| {});
     check_stop(&r, StopReason::SequenceGap);
     assert_eq!(r.outcome.trip.tick, AT);
+    assert_eq!(r.outcome.trip.value, 20.0, "20 packets lost");
+}
+
+/// The same seq jump with the packets in between received (superseded before the loop read
+/// them): nothing was lost, no `sequence-gap`.
+#[test]
+fn superseded_packets_are_not_a_gap() {
+    let r = run(0.2, AT, Sabotage::None, StateFault::Superseded(20), |_| {});
+    check_stop(&r, StopReason::Completed);
 }
 
 #[test]

@@ -400,7 +400,7 @@ pub struct GuardsSection {
     pub e_d_max: Option<f64>,
     /// K bound (default: the law's k_max, else 100).
     pub k_max: Option<f64>,
-    /// Missed deadlines in a row (default 5) …
+    /// Missed deadlines in a row (default 2) …
     pub missed_in_row: Option<u32>,
     /// … or this many (default 50) in the last `missed_window` ticks (default 1000).
     pub missed_in_window: Option<u32>,

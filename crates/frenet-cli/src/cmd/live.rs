@@ -98,8 +98,10 @@ pub struct FaultArgs {
     /// Seed of the fault draws.
     #[arg(long, allow_negative_numbers = true, default_value_t = 1)]
     pub seed: u64,
-    /// A stall: no state packet is sent from STALL_AT [s] on the arm's clock (from its start;
-    /// arm-sim: from the client's hello) …
+    /// A stall: the state packets made from STALL_AT [s] on the arm's clock (from its start;
+    /// arm-sim: from the client's hello) are lost, their seq counted: shorter than
+    /// guards.stale_periods ticks it trips sequence-gap (more than guards.max_seq_gap lost) when
+    /// they resume, longer it trips stale-state …
     #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
     pub stall_at: f64,
     /// … for this long [s] (0: no stall).

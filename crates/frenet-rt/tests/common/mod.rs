@@ -98,14 +98,40 @@ pub enum StateFault {
     SetQDot(usize, f64),
     /// The state stops updating.
     Freeze,
-    /// seq jumps by this.
+    /// seq jumps by this (the packets in between lost).
     SeqJump(u64),
+    /// seq jumps by this, the packets in between received but superseded before the loop read
+    /// them (as when the loop sleeps through them).
+    Superseded(u64),
     /// Each tick from `at` costs this much time (in periods) …
     Slow(f64),
     /// … or every `every`-th tick does.
     SlowEvery(u64, f64),
     /// SIGINT at `at`.
     Interrupt,
+    /// The wake-up of tick `at` comes this many periods late (the machine stalled in the
+    /// loop's sleep: the command before it went out on time).
+    SleepStall(f64),
+}
+
+/// The fake clock, stalled once by `stall` [s] in the sleep to the deadline `at` [s].
+pub struct StallingClock {
+    pub inner: FakeClock,
+    pub at: f64,
+    pub stall: f64,
+}
+
+impl frenet_rt::Clock for StallingClock {
+    fn now(&self) -> f64 {
+        self.inner.now()
+    }
+    fn sleep_until(&mut self, t: f64) {
+        self.inner.sleep_until(t);
+        if self.stall > 0.0 && t >= self.at - 1e-12 {
+            self.inner.spend(self.stall);
+            self.stall = 0.0;
+        }
+    }
 }
 
 pub struct Faulty {
@@ -146,7 +172,7 @@ impl Robot for Faulty {
                 StateFault::SetQ(i, v) => st.q[i] = v,
                 StateFault::AddQ(i, v) => st.q[i] += v,
                 StateFault::SetQDot(i, v) => st.q_dot[i] = v,
-                StateFault::SeqJump(d) => st.seq += d,
+                StateFault::SeqJump(d) | StateFault::Superseded(d) => st.seq += d,
                 StateFault::Interrupt => {
                     self.stop.store(true, std::sync::atomic::Ordering::Relaxed)
                 }
@@ -154,6 +180,13 @@ impl Robot for Faulty {
             }
         }
         true
+    }
+    fn received(&self) -> u64 {
+        // A jump of seq made here is packets lost, not received, unless superseded.
+        match self.fault {
+            StateFault::Superseded(d) if self.reads > self.at => self.inner.received() + d,
+            _ => self.inner.received(),
+        }
     }
     fn send(&mut self, seq: u64, u: &[f64]) {
         if self.held {
@@ -251,7 +284,14 @@ pub fn run_with_sink(
     };
     let cols = log_columns(&ctrl);
     let (mut q, w) = log_channel(SlowSink(Vec::new(), slow_writer, 0), &cols, capacity).unwrap();
-    let mut clk = clock.clone();
+    let mut clk = StallingClock {
+        inner: clock.clone(),
+        at: at as f64 * T,
+        stall: match fault {
+            StateFault::SleepStall(p) => p * T,
+            _ => 0.0,
+        },
+    };
     let outcome = run_live(&mut robot, &mut clk, &mut ctrl, &set, &mut q, &stop);
     drop(q);
     let out = w.finish("# end\n").unwrap();
@@ -279,13 +319,13 @@ impl std::io::Write for SlowSink {
     }
 }
 
-/// The log's rows (comment rows of non-finite values included, parsed with NaN).
+/// The log's rows (the rows written as comment lines included, NaN parsed).
 pub fn rows(log: &str) -> (Vec<String>, Vec<Vec<f64>>) {
     let mut lines = log.lines();
     let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
     let mut rows = Vec::new();
     for l in lines {
-        let l = match l.strip_prefix("# non-finite row: ") {
+        let l = match frenet_rt::log::commented_row(l) {
             Some(r) => r,
             None if l.starts_with('#') => continue,
             None => l,

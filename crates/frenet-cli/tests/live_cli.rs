@@ -1,8 +1,10 @@
 //! `frenet live` end to end (short runs, real time): against the `sim` backend its log, replayed
 //! at its logged tick times through the sampled simulator's closed loop (`frenet compare`'s
 //! recompute_log), gives the logged path error to 1e-5 m; against `frenet arm-sim --udp` in
-//! another process it completes. The torque-rate guard is raised: after a stall of this shared
-//! machine the law's first torque may change faster than 10⁴ N·m/s (docs/realtime.md).
+//! another process it completes, or stops on a stall of this shared machine that its log shows
+//! (`check_stop_in_log`); faults injected by arm-sim trip `stale-state` and `sequence-gap`. The
+//! torque-rate guard is raised: after a stall the law's first torque may change faster than
+//! 10⁴ N·m/s (docs/realtime.md).
 
 use clap::Parser;
 use frenet_cli::Cli;
@@ -15,6 +17,16 @@ fn frenet(args: &[&str]) -> (anyhow::Result<u8>, String) {
     (r, String::from_utf8(out).unwrap())
 }
 
+/// The stops a run of a few seconds may meet on this shared machine besides `completed`: a
+/// stall of the loop (`missed-deadlines`) or of arm-sim (`stale-state`; `sequence-gap` if its
+/// packets were lost), each checked against its log by [`check_stop_in_log`].
+const TIMING: [&str; 4] = [
+    "completed",
+    "missed-deadlines",
+    "sequence-gap",
+    "stale-state",
+];
+
 fn scenario_file() -> String {
     format!(
         "{}/../../scenarios/paper-experiment-like.toml",
@@ -26,6 +38,36 @@ fn tmp(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("frenet-live-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     d
+}
+
+/// `frenet arm-sim --udp 127.0.0.1:PORT --scenario <the scenario> EXTRA…` in its own process,
+/// on a free loopback port, given half a second to bind; its stdout piped. Returns the child
+/// and `udp://127.0.0.1:PORT` for `frenet live --robot`.
+fn spawn_arm_sim(extra: &[&str]) -> (std::process::Child, String) {
+    // Bound and released: free now, and the OS does not hand it out again at once.
+    let port = std::net::UdpSocket::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr = format!("127.0.0.1:{port}");
+    let arm = std::process::Command::new(env!("CARGO_BIN_EXE_frenet"))
+        .args(["arm-sim", "--udp", &addr, "--scenario", &scenario_file()])
+        .args(extra)
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(500));
+    (arm, format!("udp://{addr}"))
+}
+
+/// Waits for arm-sim to end and returns what it printed; it must have succeeded.
+fn arm_sim_output(mut arm: std::process::Child) -> String {
+    let status = arm.wait().unwrap();
+    let mut out = String::new();
+    std::io::Read::read_to_string(&mut arm.stdout.take().unwrap(), &mut out).unwrap();
+    assert!(status.success(), "{out}");
+    out
 }
 
 #[test]
@@ -44,6 +86,12 @@ fn a_live_log_replayed_at_its_tick_times_gives_its_path_error() {
         "off",
         "--torque-rate",
         "1e6",
+        // The replay holds for any tick times, a stall's long steps included: let the law run
+        // through the stalls of this shared machine (the UDP test keeps the default guards).
+        "--set",
+        "guards.missed_in_row=1000",
+        "--set",
+        "guards.missed_in_window=1000",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -51,7 +99,8 @@ fn a_live_log_replayed_at_its_tick_times_gives_its_path_error() {
     let log = Table::read_csv(&out.join("log.csv")).unwrap();
     let stopping = log.col("stopping");
     let law: Vec<usize> = (0..log.rows()).filter(|&i| stopping[i] == 0.0).collect();
-    // Normally 1000; a stall of this shared machine may trip a timing guard earlier.
+    // Normally 1000 (fewer by the deadlines a stall skipped); a stall of arm's thread longer
+    // than 20 ms may trip stale-state earlier.
     assert!(law.len() > 200, "{} law ticks", law.len());
     // The log's t, q, q̇ only: s comes from the profile at the logged tick times.
     let mut replay = Table::default();
@@ -73,16 +122,9 @@ fn a_live_log_replayed_at_its_tick_times_gives_its_path_error() {
     assert!(e.iter().cloned().fold(0.0, f64::max) > 1e-3);
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("live.json")).unwrap()).unwrap();
-    let timing = [
-        "completed",
-        "missed-deadlines",
-        "sequence-gap",
-        "stale-state",
-    ];
-    assert!(
-        timing.contains(&json["stop"]["reason"].as_str().unwrap()),
-        "{json}"
-    );
+    // Completed, or a stop of the timing or the link that its log shows the cause of.
+    let reason = check_stop_in_log(&out, &json);
+    assert!(TIMING.contains(&reason.as_str()), "{json}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -91,19 +133,7 @@ fn live_against_arm_sim_over_udp_in_another_process() {
     let dir = tmp("udp");
     let out = dir.join("live");
     let sc = scenario_file();
-    let port = std::net::UdpSocket::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let addr = format!("127.0.0.1:{port}");
-    let mut arm = std::process::Command::new(env!("CARGO_BIN_EXE_frenet"))
-        .args(["arm-sim", "--udp", &addr, "--scenario", &sc, "--idle", "2"])
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(500));
-    let url = format!("udp://{addr}");
+    let (arm, url) = spawn_arm_sim(&["--idle", "2"]);
     let (r, text) = frenet(&[
         "live",
         &sc,
@@ -118,24 +148,13 @@ fn live_against_arm_sim_over_udp_in_another_process() {
         "--out",
         out.to_str().unwrap(),
     ]);
-    let status = arm.wait().unwrap();
-    assert!(status.success());
+    let arm_out = arm_sim_output(arm);
     assert!(matches!(r, Ok(0 | 3)), "{r:?} {text}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("live.json")).unwrap()).unwrap();
-    let timing = [
-        "completed",
-        "missed-deadlines",
-        "sequence-gap",
-        "stale-state",
-    ];
-    assert!(
-        timing.contains(&json["stop"]["reason"].as_str().unwrap()),
-        "{json}"
-    );
+    let reason = check_stop_in_log(&out, &json);
+    assert!(TIMING.contains(&reason.as_str()), "{json}");
     assert!(json["ticks"].as_u64().unwrap() >= 100);
-    let mut arm_out = String::new();
-    std::io::Read::read_to_string(&mut arm.stdout.take().unwrap(), &mut arm_out).unwrap();
     assert!(arm_out.contains("ended in its hold"), "{arm_out}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -168,20 +187,7 @@ fn an_arm_sim_stall_trips_stale_state_over_udp() {
     let dir = tmp("stall");
     let out = dir.join("live");
     let sc = scenario_file();
-    let port = std::net::UdpSocket::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let addr = format!("127.0.0.1:{port}");
-    let mut arm = std::process::Command::new(env!("CARGO_BIN_EXE_frenet"))
-        .args(["arm-sim", "--udp", &addr, "--scenario", &sc, "--idle", "1"])
-        .args(["--stall-at", "0.2", "--stall-for", "0.5"])
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    std::thread::sleep(std::time::Duration::from_millis(500));
-    let url = format!("udp://{addr}");
+    let (arm, url) = spawn_arm_sim(&["--idle", "1", "--stall-at", "0.2", "--stall-for", "0.5"]);
     let (r, text) = frenet(&[
         "live",
         &sc,
@@ -195,15 +201,20 @@ fn an_arm_sim_stall_trips_stale_state_over_udp() {
         "1e6",
         "--set",
         "guards.stale_periods=30",
+        // A stall of this shared machine's loop is not what is tested here.
+        "--set",
+        "guards.missed_in_row=1000",
+        "--set",
+        "guards.missed_in_window=1000",
         "--out",
         out.to_str().unwrap(),
     ]);
-    let status = arm.wait().unwrap();
-    assert!(status.success());
+    let arm_out = arm_sim_output(arm);
     assert!(matches!(r, Ok(3)), "{r:?} {text}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("live.json")).unwrap()).unwrap();
     assert_eq!(json["stop"]["reason"], "stale-state", "{json}");
+    assert_eq!(check_stop_in_log(&out, &json), "stale-state");
     // The scenario's [guards] limit, set with --set, is the one the loop enforced.
     assert_eq!(json["guards"]["stale_periods"], 30, "{json}");
     assert_eq!(json["stop"]["value"], 30.0, "{json}");
@@ -215,17 +226,39 @@ fn an_arm_sim_stall_trips_stale_state_over_udp() {
     // arm goes to its hold at once: one row per law tick before it, then nothing.
     assert_eq!(json["stop"]["stop_ticks"], 1, "{json}");
     assert_eq!(json["ticks"].as_u64().unwrap() as usize, trip_tick + 1);
-    let log = Table::read_csv(&out.join("log.csv")).unwrap();
-    assert_eq!(log.rows(), trip_tick, "one row per tick up to the trip");
     let text = std::fs::read_to_string(out.join("log.csv")).unwrap();
     let last: Vec<&str> = text.lines().rev().take(3).collect();
     assert_eq!(last[0], "# log rows dropped: 0");
     assert!(last[1].starts_with("# stop: stale-state"), "{}", last[1]);
-    assert!(last[2].starts_with("# non-finite row: "), "{}", last[2]);
-    let (t, stopping) = (log.col("t"), log.col("stopping"));
-    for k in 0..log.rows() {
-        assert_eq!(stopping[k] != 0.0, k >= trip_tick, "row {k}: stopping flag");
-        assert!(k == 0 || t[k] > t[k - 1], "row {k}: t {}", t[k]);
+    // The trip's tick sent nothing: its row is a comment line saying so.
+    assert!(
+        last[2].starts_with("# no command sent (stale-state; no usable state, the arm's hold): "),
+        "{}",
+        last[2]
+    );
+    check_rows_and_limits(&out, &json, trip_tick);
+    assert!(arm_out.contains("ended in its hold"), "{arm_out}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The checks of every guard test over UDP on the log and live.json of the run: one row per
+/// tick in order (t increasing; the rows written as comment lines included), the stopping flag
+/// from `trip_tick` on, every command logged (the law's before the trip, the bounded stop's
+/// after) finite and within the torque limit and the torque-rate limit of live.json. A row
+/// without a command (u NaN) only before the first state arrived, or at a trip that found no
+/// usable state (then the last row).
+fn check_rows_and_limits(dir: &std::path::Path, json: &serde_json::Value, trip_tick: usize) {
+    let (h, rows) = all_rows(&dir.join("log.csv"));
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (ti, si, u1) = (col("t"), col("stopping"), col("u1"));
+    assert_eq!(
+        rows.len() as u64,
+        json["ticks"].as_u64().unwrap(),
+        "one row per tick"
+    );
+    for (k, r) in rows.iter().enumerate() {
+        assert_eq!(r[si] != 0.0, k >= trip_tick, "row {k}: stopping flag");
+        assert!(k == 0 || r[ti] > rows[k - 1][ti], "row {k}: t {}", r[ti]);
     }
     let lim = |name: &str| -> Vec<f64> {
         json["guards"][name]
@@ -236,21 +269,204 @@ fn an_arm_sim_stall_trips_stale_state_over_udp() {
             .collect()
     };
     let (torque, rate) = (lim("torque_limit"), lim("torque_rate"));
-    for (i, (l, r)) in torque.iter().zip(&rate).enumerate() {
-        let u = log.col(&format!("u{}", i + 1));
-        for k in 0..log.rows() {
+    let first = rows.iter().position(|r| r[u1].is_finite()).unwrap();
+    let mut last: Option<&Vec<f64>> = None;
+    for (k, r) in rows.iter().enumerate().skip(first) {
+        if k == trip_tick && k + 1 == rows.len() && r[u1].is_nan() {
+            continue;
+        }
+        for (i, (l, rt)) in torque.iter().zip(&rate).enumerate() {
+            let u = r[u1 + i];
             assert!(
-                u[k].is_finite() && u[k].abs() <= l * (1.0 + 1e-12),
+                u.is_finite() && u.abs() <= l * (1.0 + 1e-12),
                 "row {k} u{}",
                 i + 1
             );
             // The guard's Δt is measured between sends; the logged t's differ from it by the
             // read and the law's time, well under a millisecond.
-            assert!(k == 0 || (u[k] - u[k - 1]).abs() <= r * (t[k] - t[k - 1] + 1e-3));
+            if let Some(p) = last {
+                let du = (u - p[u1 + i]).abs();
+                assert!(
+                    du <= rt * (r[ti] - p[ti] + 1e-3),
+                    "row {k} u{}: Δu {du}",
+                    i + 1
+                );
+            }
         }
+        last = Some(r);
     }
-    let mut arm_out = String::new();
-    std::io::Read::read_to_string(&mut arm.stdout.take().unwrap(), &mut arm_out).unwrap();
+}
+
+/// A sequence gap across the process boundary: `frenet arm-sim --stall-at 0.2 --stall-for 0.05`
+/// loses the ~50 state packets it makes in 50 ms from 0.2 s after the hello (their seq still
+/// counts); with `guards.stale_periods=200` the silence is not long enough for `stale-state`, so
+/// the first packet after it trips `sequence-gap` (~49 lost against `max_seq_gap` 10). The state
+/// is fresh: the bounded stop runs on it (u = ĝ − D q̇ within the limits) until the arm is still
+/// or `guards.stop_timeout` 0.5 s, then the arm's hold; the log is complete up to the trip and
+/// through the stop.
+#[test]
+fn lost_packets_trip_sequence_gap_over_udp() {
+    let dir = tmp("gap");
+    let out = dir.join("live");
+    let sc = scenario_file();
+    let (arm, url) = spawn_arm_sim(&["--idle", "1", "--stall-at", "0.2", "--stall-for", "0.05"]);
+    let (r, text) = frenet(&[
+        "live",
+        &sc,
+        "--robot",
+        &url,
+        "--duration",
+        "1",
+        "--realtime",
+        "off",
+        "--torque-rate",
+        "1e6",
+        "--set",
+        "guards.stale_periods=200",
+        // A stall of this shared machine's loop is not what is tested here.
+        "--set",
+        "guards.missed_in_row=1000",
+        "--set",
+        "guards.missed_in_window=1000",
+        "--set",
+        "guards.stop_timeout=0.5",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let arm_out = arm_sim_output(arm);
+    assert!(matches!(r, Ok(3)), "{r:?} {text}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("live.json")).unwrap()).unwrap();
+    assert_eq!(json["stop"]["reason"], "sequence-gap", "{json}");
+    assert_eq!(check_stop_in_log(&out, &json), "sequence-gap");
+    assert_eq!(json["guards"]["max_seq_gap"], 10, "{json}");
+    // The packets lost: those of the 50 ms stall (fewer if arm-sim itself was stalled in it,
+    // as it then makes one packet per wake-up; more than 10 unless stalled for 40 ms of the 50).
+    let lost = json["stop"]["value"].as_f64().unwrap();
+    assert!(
+        (10.0..=51.0).contains(&lost) && lost > 10.0,
+        "{lost} packets lost"
+    );
+    assert_eq!(json["stop"]["limit"], 10.0, "{json}");
+    // The first packet after the stall: 0.25 s after the hello, plus the link's and loop's delay.
+    let t_trip = json["stop"]["t"].as_f64().unwrap();
+    assert!((0.2..0.5).contains(&t_trip), "tripped at {t_trip} s");
+    let trip_tick = json["stop"]["tick"].as_u64().unwrap() as usize;
+    let ticks = json["ticks"].as_u64().unwrap() as usize;
+    let stop_ticks = json["stop"]["stop_ticks"].as_u64().unwrap() as usize;
+    // The stop ran on fresh states, every tick a command (at most 0.5 s of ticks).
+    assert_eq!(ticks, trip_tick + stop_ticks, "{json}");
+    assert!((2..=600).contains(&stop_ticks), "{json}");
+    let log = Table::read_csv(&out.join("log.csv")).unwrap();
+    let text = std::fs::read_to_string(out.join("log.csv")).unwrap();
+    // Comment rows: at most those before the first state arrived.
+    assert!(!text.contains("# non-finite row") && !text.contains("# no command sent"));
+    let no_state = text
+        .lines()
+        .filter(|l| l.starts_with("# no state yet"))
+        .count();
+    assert_eq!(
+        log.rows() + no_state,
+        ticks,
+        "one row per tick, the stop's included"
+    );
+    let last: Vec<&str> = text.lines().rev().take(2).collect();
+    assert_eq!(last[0], "# log rows dropped: 0");
+    assert!(last[1].starts_with("# stop: sequence-gap"), "{}", last[1]);
+    check_rows_and_limits(&out, &json, trip_tick);
+    // The trip's row has the packet after the gap: its seq more than 11 past the row before.
+    let (_, rows) = all_rows(&out.join("log.csv"));
+    let seq = log.names.iter().position(|c| c == "seq").unwrap();
+    assert!(rows[trip_tick][seq] - rows[trip_tick - 1][seq] > 11.0);
+    // The stop damps the arm: |q̇| at its end no larger than at the trip.
+    let q_dot = log.names.iter().position(|c| c == "q_dot1").unwrap();
+    let q_dot_max = |k: usize| {
+        rows[k][q_dot..q_dot + 7]
+            .iter()
+            .fold(0.0, |a, v| v.abs().max(a))
+    };
+    assert!(q_dot_max(ticks - 1) <= q_dot_max(trip_tick) + 1e-3);
     assert!(arm_out.contains("ended in its hold"), "{arm_out}");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Every tick's row of a live log, those written as comment lines included (NaN parsed), with
+/// the header.
+fn all_rows(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .filter_map(|l| frenet_rt::log::commented_row(l).or((!l.starts_with('#')).then_some(l)))
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    (header, rows)
+}
+
+/// What the log says of a run that may have met a stall of this shared machine: the missed
+/// deadlines of live.json recounted from the log's `late` and `latency` columns (⌊late/T⌋
+/// deadlines slept through before each tick, one more when its command went out after its next
+/// deadline), and a stop of the loop's timing or the arm's link backed by the rows before it:
+/// `missed-deadlines` by N missed in a row or M in the window, `stale-state` by `stale_periods`
+/// rows of one seq, `sequence-gap` by a seq jump of more than `max_seq_gap` + 1. Returns the
+/// stop's reason.
+fn check_stop_in_log(dir: &std::path::Path, json: &serde_json::Value) -> String {
+    let (h, rows) = all_rows(&dir.join("log.csv"));
+    let col = |name: &str| h.iter().position(|c| c == name).unwrap();
+    let (li, ai, qi) = (col("late"), col("latency"), col("seq"));
+    let period = json["period"].as_f64().unwrap();
+    assert_eq!(json["log_rows_dropped"], 0, "{json}");
+    assert_eq!(
+        rows.len() as u64,
+        json["ticks"].as_u64().unwrap(),
+        "one row per tick"
+    );
+    // The deadlines in order, true where missed, and the index of each row's first one.
+    let mut deadlines = Vec::new();
+    let mut first = Vec::new();
+    for r in &rows {
+        let skipped = (r[li] / period).floor().max(0.0);
+        first.push(deadlines.len());
+        deadlines.extend(std::iter::repeat_n(true, skipped as usize));
+        deadlines.push(r[li] - skipped * period + r[ai] > period);
+    }
+    let missed = deadlines.iter().filter(|m| **m).count() as u64;
+    assert_eq!(
+        missed,
+        json["timing"]["missed_deadlines"].as_u64().unwrap(),
+        "the log's late and latency account for every missed deadline"
+    );
+    let reason = json["stop"]["reason"].as_str().unwrap().to_string();
+    let tick = json["stop"]["tick"].as_u64().unwrap() as usize;
+    let g = &json["guards"];
+    let uint = |v: &serde_json::Value| v.as_u64().unwrap() as usize;
+    match reason.as_str() {
+        "missed-deadlines" => {
+            // Counted at the trip tick's wake-up (its skipped deadlines) or at the end of the
+            // tick before it: the deadlines before the trip tick's own.
+            let skipped = (rows[tick][li] / period).floor().max(0.0) as usize;
+            let seen = &deadlines[..first[tick] + skipped];
+            let row = seen.iter().rev().take_while(|m| **m).count();
+            let w = uint(&g["missed_window"]);
+            let in_window = seen.iter().rev().take(w).filter(|m| **m).count();
+            assert!(
+                row >= uint(&g["missed_in_row"]) || in_window >= uint(&g["missed_in_window"]),
+                "missed-deadlines with {row} in a row and {in_window} in the window before it"
+            );
+        }
+        "stale-state" => {
+            let n = uint(&g["stale_periods"]);
+            assert!(
+                tick >= n && rows[tick - n][qi] == rows[tick][qi],
+                "seq {}",
+                rows[tick][qi]
+            );
+        }
+        "sequence-gap" => {
+            let lost = rows[tick][qi] - rows[tick - 1][qi] - 1.0;
+            assert!(lost > g["max_seq_gap"].as_f64().unwrap(), "{lost} lost");
+        }
+        _ => {}
+    }
+    reason
 }

@@ -34,6 +34,7 @@ pub struct SimRobot {
     shared: Arc<Shared>,
     n: usize,
     received: u64,
+    got: bool,
     thread: Option<JoinHandle<()>>,
 }
 
@@ -72,6 +73,7 @@ impl SimRobot {
             shared,
             n,
             received: 0,
+            got: false,
             thread: Some(thread),
         })
     }
@@ -130,11 +132,18 @@ impl Robot for SimRobot {
     }
 
     fn read(&mut self, state: &mut RobotState) -> bool {
-        let s = self.shared.state.lock().unwrap_or_else(|p| p.into_inner());
+        // Never wait for the arm's thread (were its CPU stalled while it holds the lock, the
+        // loop would stall with it): busy, this tick sees no new packet.
+        let s = match self.shared.state.try_lock() {
+            Ok(s) => s,
+            Err(std::sync::TryLockError::Poisoned(p)) => p.into_inner(),
+            Err(std::sync::TryLockError::WouldBlock) => return self.got,
+        };
         if s.0 && s.1.seq > state.seq {
             state.copy_from(&s.1);
         }
         self.received = s.2;
+        self.got = s.0;
         s.0
     }
 

@@ -89,6 +89,26 @@ fn trip(
     }
 }
 
+/// The `missed-deadlines` trip's value and limit: the count in a row against `missed_in_row`
+/// when that tripped, else the count in the window against `missed_in_window`.
+fn missed_trip(
+    gd: &GuardConfig,
+    in_row: u32,
+    in_window: u32,
+) -> (StopReason, Option<usize>, f64, f64) {
+    let (v, l) = if in_row >= gd.missed_in_row {
+        (in_row, gd.missed_in_row)
+    } else {
+        (in_window, gd.missed_in_window)
+    };
+    (
+        StopReason::MissedDeadlines,
+        None,
+        f64::from(v),
+        f64::from(l),
+    )
+}
+
 /// Runs the loop until the duration ends, a guard trips or `stop` is set, and the bounded stop
 /// is over. `log` must have been made for [`log_columns`]`(ctrl)`.
 pub fn run_live(
@@ -161,12 +181,7 @@ pub fn run_live(
                     StopReason::MissedDeadlines,
                     ticks,
                     t,
-                    Some((
-                        StopReason::MissedDeadlines,
-                        None,
-                        f64::from(missed_row.max(missed_in_window)),
-                        f64::NAN,
-                    )),
+                    Some(missed_trip(gd, missed_row, missed_in_window)),
                 ));
             }
         }
@@ -328,12 +343,7 @@ pub fn run_live(
                 StopReason::MissedDeadlines,
                 ticks + 1,
                 end - t0,
-                Some((
-                    StopReason::MissedDeadlines,
-                    None,
-                    f64::from(missed_row.max(missed_in_window)),
-                    f64::NAN,
-                )),
+                Some(missed_trip(gd, missed_row, missed_in_window)),
             ));
         }
         let out = ctrl.out();

@@ -163,7 +163,7 @@ fn a_stall_in_the_sleep_trips_missed_deadlines_before_the_law_ticks_with_it() {
     check_stop(&r, StopReason::MissedDeadlines);
     let o = &r.outcome;
     assert_eq!(o.trip.tick, AT, "{}", o.trip);
-    assert_eq!(o.trip.value, 12.0);
+    assert_eq!((o.trip.value, o.trip.limit), (12.0, 2.0));
     assert!(
         (o.trip.t - (AT as f64 + 12.5) * T).abs() < 1e-9,
         "{}",

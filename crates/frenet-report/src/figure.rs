@@ -164,6 +164,15 @@ impl Figure {
         Ok((buf, areas))
     }
 
+    /// Draws the figure on any plotters backend as it is drawn into the SVG: for tests that
+    /// compare backends.
+    pub fn draw_svg_on<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), String> {
+        self.draw(root, &Envelopes::new(self), true).map(|_| ())
+    }
+
     /// Draws the figure; `vector` for the SVG (dense series as polygons, not per-column bars).
     fn draw<DB: DrawingBackend>(
         &self,

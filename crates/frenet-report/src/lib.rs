@@ -8,6 +8,7 @@ pub mod envelope;
 pub mod figure;
 pub mod font;
 pub mod path3d;
+pub mod svg_writer;
 pub mod sweep_plots;
 pub mod text_cache;
 pub mod ticks;

@@ -47,7 +47,8 @@ impl Path3d {
         crate::write_both::write_both(dir, stem, self.size(), &|a| self.draw(a), &|a| self.draw(a))
     }
 
-    fn draw<DB: DrawingBackend>(
+    /// Draws the figure on any plotters backend (both files are this drawing).
+    pub fn draw<DB: DrawingBackend>(
         &self,
         root: &DrawingArea<DB, plotters::coord::Shift>,
     ) -> Result<(), String> {

@@ -106,7 +106,8 @@ impl Scatter {
         write_both(dir, stem, (1000, 700), &|a| self.draw(a), &|a| self.draw(a))
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    /// Draws the figure on any plotters backend (both files are this drawing).
+    pub fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
         root.fill(&WHITE).map_err(e)?;
         let tx = |x: f64| if self.log_x { x.log10() } else { x };
@@ -206,7 +207,8 @@ impl Heatmap {
         write_both(dir, stem, (1000, 720), &|a| self.draw(a), &|a| self.draw(a))
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    /// Draws the figure on any plotters backend (both files are this drawing).
+    pub fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
         root.fill(&WHITE).map_err(e)?;
         let (nx, ny) = (self.x_ticks.len(), self.y_ticks.len());
@@ -315,7 +317,8 @@ impl Histogram {
         write_both(dir, stem, (1000, 600), &|a| self.draw(a), &|a| self.draw(a))
     }
 
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+    /// Draws the figure on any plotters backend (both files are this drawing).
+    pub fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
         let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
         root.fill(&WHITE).map_err(e)?;
         let finite: Vec<f64> = self

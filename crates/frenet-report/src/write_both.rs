@@ -7,17 +7,20 @@ use plotters::prelude::*;
 
 use crate::PlotError;
 use crate::font::ensure_registered;
+use crate::svg_writer::SvgWriter;
 use crate::text_cache::CachedText;
 
 /// Draws a figure on a bitmap area.
 pub type DrawPng<'a> = &'a dyn Fn(&DrawingArea<CachedText, Shift>) -> Result<(), String>;
 /// Draws a figure on an SVG area.
-pub type DrawSvg<'a> = &'a dyn Fn(&DrawingArea<SVGBackend, Shift>) -> Result<(), String>;
+pub type DrawSvg<'a> = &'a dyn Fn(&DrawingArea<SvgWriter, Shift>) -> Result<(), String>;
 
 thread_local! {
     /// The pixels of the figure being drawn, kept for the next one on the same thread: a
     /// fresh 3 MB buffer per figure cost ~800 page faults each (issue 17).
     static PIXELS: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// The SVG document being written, kept likewise.
+    static SVG: std::cell::RefCell<String> = const { std::cell::RefCell::new(String::new()) };
 }
 
 /// Draws with `draw` into `dir/<stem>.png` and with `draw_svg` into `dir/<stem>.svg`.
@@ -36,7 +39,7 @@ pub fn write_both(
         message: e,
     };
     PIXELS.with_borrow_mut(|rgb| -> Result<(), PlotError> {
-        rgb.clear();
+        // Not cleared: every drawing starts by filling the whole area (white).
         rgb.resize(size.0 as usize * size.1 as usize * 3, 255);
         {
             let root = CachedText(BitMapBackend::with_buffer(rgb, size)).into_drawing_area();
@@ -45,12 +48,11 @@ pub fn write_both(
         }
         encode_png(&png, size, rgb).map_err(|e| err(&png, e))
     })?;
-    {
-        let root = SVGBackend::new(&svg, size).into_drawing_area();
+    SVG.with_borrow_mut(|text| {
+        let root = SvgWriter::new(text, size, Some(&svg)).into_drawing_area();
         draw_svg(&root).map_err(|e| err(&svg, e))?;
-        root.present().map_err(|e| err(&svg, e.to_string()))?;
-    }
-    Ok(())
+        root.present().map_err(|e| err(&svg, e.to_string()))
+    })
 }
 
 /// Writes RGB pixels as a PNG: the `Sub` filter on every row and fast deflate. On a figure

@@ -1,0 +1,391 @@
+//! A plotters backend writing the SVG document that plotters' own `SVGBackend` (plotters-svg
+//! 0.3.7) writes, byte for byte, into one buffer without `core::fmt`: integers through itoa,
+//! colours from a table, an opacity or font size formatted once and reused while it repeats,
+//! attribute values pushed whole when they need no escaping. plotters' backend formatted every
+//! number with `format!` into a fresh `String` and escaped every value char by char: ~180 M
+//! instructions of the ~800 M the paper case's figures cost (issue 17). `tests/svg_writer.rs`
+//! compares the two on the figures' drawings.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use plotters_backend::text_anchor::{HPos, VPos};
+use plotters_backend::{
+    BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingBackend, DrawingErrorKind,
+    FontStyle, FontTransform,
+};
+
+/// An f64 as `Display` prints it, kept while the same value comes again (opacities and font
+/// sizes repeat over a figure's elements).
+#[derive(Default)]
+struct Repeated {
+    bits: Option<u64>,
+    text: String,
+}
+
+impl Repeated {
+    fn get(&mut self, v: f64) -> &str {
+        if self.bits != Some(v.to_bits()) {
+            self.text.clear();
+            write!(self.text, "{v}").ok();
+            self.bits = Some(v.to_bits());
+        }
+        &self.text
+    }
+}
+
+/// The SVG backend: the document grows in a caller's buffer and is written to `file` (if any)
+/// by `present`.
+pub struct SvgWriter<'a> {
+    buf: &'a mut String,
+    size: (u32, u32),
+    file: Option<&'a Path>,
+    /// The root element is open until `present`.
+    open: bool,
+    opacity: Repeated,
+    font_size: Repeated,
+}
+
+impl<'a> SvgWriter<'a> {
+    /// A document of `size` pixels in `buf` (cleared first), written to `file` by `present`.
+    pub fn new(buf: &'a mut String, size: (u32, u32), file: Option<&'a Path>) -> Self {
+        buf.clear();
+        let mut w = SvgWriter {
+            buf,
+            size,
+            file,
+            open: true,
+            opacity: Repeated::default(),
+            font_size: Repeated::default(),
+        };
+        w.buf.push_str("<svg width=\"");
+        w.int(size.0 as i64);
+        w.buf.push_str("\" height=\"");
+        w.int(size.1 as i64);
+        w.buf.push_str("\" viewBox=\"0 0 ");
+        w.int(size.0 as i64);
+        w.buf.push(' ');
+        w.int(size.1 as i64);
+        w.buf.push_str("\" xmlns=\"http://www.w3.org/2000/svg\">\n");
+        w
+    }
+
+    fn int(&mut self, v: i64) {
+        self.buf.push_str(itoa::Buffer::new().format(v));
+    }
+
+    /// ` key="v"` for an integer.
+    fn attr_int(&mut self, key: &str, v: i64) {
+        self.buf.push(' ');
+        self.buf.push_str(key);
+        self.buf.push_str("=\"");
+        self.int(v);
+        self.buf.push('"');
+    }
+
+    /// ` key="value"`, the value escaped as plotters does.
+    fn attr(&mut self, key: &str, value: &str) {
+        self.buf.push(' ');
+        self.buf.push_str(key);
+        self.buf.push_str("=\"");
+        escape_into(self.buf, value);
+        self.buf.push('"');
+    }
+
+    fn opacity(&mut self, color: BackendColor) {
+        let text = self.opacity.get(color.alpha);
+        self.buf.push_str(" opacity=\"");
+        self.buf.push_str(text);
+        self.buf.push('"');
+    }
+
+    fn color(&mut self, key: &str, color: BackendColor) {
+        self.buf.push(' ');
+        self.buf.push_str(key);
+        self.buf.push_str("=\"");
+        push_hex(self.buf, color);
+        self.buf.push('"');
+    }
+
+    /// ` points="x,y x,y "` (plotters' trailing space kept).
+    fn points(&mut self, path: impl IntoIterator<Item = BackendCoord>) {
+        self.buf.push_str(" points=\"");
+        for (x, y) in path {
+            self.int(x as i64);
+            self.buf.push(',');
+            self.int(y as i64);
+            self.buf.push(' ');
+        }
+        self.buf.push('"');
+    }
+}
+
+/// `#RRGGBB`, upper-case hex.
+fn push_hex(buf: &mut String, color: BackendColor) {
+    const HEX: &[u8; 16] = b"0123456789ABCDEF";
+    let (r, g, b) = color.rgb;
+    buf.push('#');
+    for v in [r, g, b] {
+        buf.push(HEX[(v >> 4) as usize] as char);
+        buf.push(HEX[(v & 15) as usize] as char);
+    }
+}
+
+/// plotters' escaping of text and attribute values (`< > & " '`); a value without any of them
+/// is pushed whole.
+fn escape_into(buf: &mut String, value: &str) {
+    let special = |b: u8| matches!(b, b'<' | b'>' | b'&' | b'"' | b'\'');
+    if !value.bytes().any(special) {
+        buf.push_str(value);
+        return;
+    }
+    for c in value.chars() {
+        match c {
+            '<' => buf.push_str("&lt;"),
+            '>' => buf.push_str("&gt;"),
+            '&' => buf.push_str("&amp;"),
+            '"' => buf.push_str("&quot;"),
+            '\'' => buf.push_str("&apos;"),
+            other => buf.push(other),
+        }
+    }
+}
+
+impl DrawingBackend for SvgWriter<'_> {
+    type ErrorType = std::io::Error;
+
+    fn get_size(&self) -> (u32, u32) {
+        self.size
+    }
+
+    fn ensure_prepared(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        Ok(())
+    }
+
+    fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        if self.open {
+            self.buf.push_str("</svg>\n");
+            self.open = false;
+            if let Some(path) = self.file {
+                std::fs::write(path, self.buf.as_bytes())
+                    .map_err(DrawingErrorKind::DrawingError)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn draw_pixel(
+        &mut self,
+        point: BackendCoord,
+        color: BackendColor,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.buf.push_str("<rect");
+        self.attr_int("x", point.0 as i64);
+        self.attr_int("y", point.1 as i64);
+        self.buf
+            .push_str(" width=\"1\" height=\"1\" stroke=\"none\"");
+        self.opacity(color);
+        self.color("fill", color);
+        self.buf.push_str("/>\n");
+        Ok(())
+    }
+
+    fn draw_line<S: BackendStyle>(
+        &mut self,
+        from: BackendCoord,
+        to: BackendCoord,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.buf.push_str("<line");
+        self.opacity(color);
+        self.color("stroke", color);
+        self.attr_int("stroke-width", style.stroke_width() as i64);
+        self.attr_int("x1", from.0 as i64);
+        self.attr_int("y1", from.1 as i64);
+        self.attr_int("x2", to.0 as i64);
+        self.attr_int("y2", to.1 as i64);
+        self.buf.push_str("/>\n");
+        Ok(())
+    }
+
+    fn draw_rect<S: BackendStyle>(
+        &mut self,
+        upper_left: BackendCoord,
+        bottom_right: BackendCoord,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.buf.push_str("<rect");
+        self.attr_int("x", upper_left.0 as i64);
+        self.attr_int("y", upper_left.1 as i64);
+        self.attr_int("width", bottom_right.0 as i64 - upper_left.0 as i64);
+        self.attr_int("height", bottom_right.1 as i64 - upper_left.1 as i64);
+        self.opacity(color);
+        if fill {
+            self.color("fill", color);
+            self.buf.push_str(" stroke=\"none\"");
+        } else {
+            self.buf.push_str(" fill=\"none\"");
+            self.color("stroke", color);
+        }
+        self.buf.push_str("/>\n");
+        Ok(())
+    }
+
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.buf.push_str("<polyline fill=\"none\"");
+        self.opacity(color);
+        self.color("stroke", color);
+        self.attr_int("stroke-width", style.stroke_width() as i64);
+        self.points(path);
+        self.buf.push_str("/>\n");
+        Ok(())
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.buf.push_str("<polygon");
+        self.opacity(color);
+        self.color("fill", color);
+        self.points(path);
+        self.buf.push_str("/>\n");
+        Ok(())
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        self.buf.push_str("<circle");
+        self.attr_int("cx", center.0 as i64);
+        self.attr_int("cy", center.1 as i64);
+        self.attr_int("r", radius as i64);
+        self.opacity(color);
+        if fill {
+            self.color("fill", color);
+            self.buf.push_str(" stroke=\"none\"");
+        } else {
+            self.buf.push_str(" fill=\"none\"");
+            self.color("stroke", color);
+        }
+        self.attr_int("stroke-width", style.stroke_width() as i64);
+        self.buf.push_str("/>\n");
+        Ok(())
+    }
+
+    fn draw_text<TStyle: BackendTextStyle>(
+        &mut self,
+        text: &str,
+        style: &TStyle,
+        pos: BackendCoord,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        let color = style.color();
+        if color.alpha == 0.0 {
+            return Ok(());
+        }
+        let (x0, y0) = pos;
+        let anchor = style.anchor();
+        self.buf.push_str("<text");
+        self.attr_int("x", x0 as i64);
+        self.attr_int("y", y0 as i64);
+        self.buf.push_str(match anchor.v_pos {
+            VPos::Top => " dy=\"0.76em\"",
+            VPos::Center => " dy=\"0.5ex\"",
+            VPos::Bottom => " dy=\"-0.5ex\"",
+        });
+        self.buf.push_str(match anchor.h_pos {
+            HPos::Left => " text-anchor=\"start\"",
+            HPos::Right => " text-anchor=\"end\"",
+            HPos::Center => " text-anchor=\"middle\"",
+        });
+        self.attr("font-family", style.family().as_str());
+        let size = self.font_size.get(style.size() / 1.24);
+        self.buf.push_str(" font-size=\"");
+        self.buf.push_str(size);
+        self.buf.push('"');
+        self.opacity(color);
+        self.color("fill", color);
+        match style.style() {
+            FontStyle::Normal => {}
+            FontStyle::Bold => self.buf.push_str(" font-weight=\"bold\""),
+            other => self.attr("font-style", other.as_str()),
+        }
+        let degrees = match style.transform() {
+            FontTransform::Rotate90 => Some(90),
+            FontTransform::Rotate180 => Some(180),
+            FontTransform::Rotate270 => Some(270),
+            FontTransform::None => None,
+        };
+        if let Some(d) = degrees {
+            self.buf.push_str(" transform=\"rotate(");
+            self.int(d);
+            self.buf.push_str(", ");
+            self.int(x0 as i64);
+            self.buf.push_str(", ");
+            self.int(y0 as i64);
+            self.buf.push_str(")\"");
+        }
+        self.buf.push_str(">\n");
+        escape_into(self.buf, text);
+        self.buf.push_str("\n</text>\n");
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn escaping_is_plotters_and_numbers_are_display() {
+        let mut s = String::new();
+        escape_into(&mut s, "a<b & 'c' \"d\">");
+        assert_eq!(s, "a&lt;b &amp; &apos;c&apos; &quot;d&quot;&gt;");
+        let mut r = Repeated::default();
+        assert_eq!(r.get(1.0), "1");
+        assert_eq!(r.get(0.85), "0.85");
+        assert_eq!(r.get(13.0 / 1.24), format!("{}", 13.0 / 1.24));
+        let mut hex = String::new();
+        push_hex(
+            &mut hex,
+            BackendColor {
+                alpha: 1.0,
+                rgb: (0, 114, 178),
+            },
+        );
+        assert_eq!(hex, "#0072B2");
+    }
+}

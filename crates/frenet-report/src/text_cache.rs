@@ -180,8 +180,12 @@ impl<'a> DrawingBackend for CachedText<'a> {
                 let mut pixels = Vec::new();
                 style
                     .draw(text, (0, 0), |x, y, c| {
-                        let (x, y) = transform.transform(x + dx - min_x, y + dy - min_y);
-                        pixels.push((x, y, c));
+                        // A pixel of no coverage leaves the RGB pixel as it is (plotters-bitmap
+                        // returns at alpha <= 0): not kept.
+                        if c.alpha > 0.0 {
+                            let (x, y) = transform.transform(x + dx - min_x, y + dy - min_y);
+                            pixels.push((x, y, c));
+                        }
                         Ok::<(), ()>(())
                     })
                     .map_err(|e| DrawingErrorKind::FontError(Box::new(e)))?

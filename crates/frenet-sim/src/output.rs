@@ -13,7 +13,8 @@ use crate::scenario::Scenario;
 use crate::termination::Termination;
 
 /// Writes the time series as CSV: a header of column names, then one row per sample. Numbers
-/// are ryu's shortest round-trip form (an integral value without its `.0`: `0`, `30`, `-0`), so
+/// are their shortest round-trip form (zmij; an integral value without its `.0`: `0`, `30`,
+/// `-0`; exponents as ryu wrote them, `1e16` not `1e+16`), so
 /// a value read back is the recorded one bit for bit and the same run gives byte-identical
 /// files. Rows are assembled as bytes, without `core::fmt` per value (issue 17).
 ///
@@ -56,6 +57,7 @@ pub fn write_timeseries_csv_in_parts(
         out.write_all(&header)?;
         let mut line = Vec::with_capacity(width * 24);
         for row in first.chunks_exact(width) {
+            line.clear();
             format_rows(&mut line, row, width);
             out.write_all(&line)?;
         }
@@ -78,26 +80,34 @@ pub fn write_timeseries_csv_in_parts(
     w.flush()
 }
 
-/// Appends the CSV text of whole rows (`width` values each) to `out`, after clearing it.
+/// Appends the CSV text of whole rows (`width` values each) to `out`.
 fn format_rows(out: &mut Vec<u8>, rows: &[f64], width: usize) {
-    out.clear();
-    let mut text = ryu::Buffer::new();
+    let mut text = zmij::Buffer::new();
     for row in rows.chunks_exact(width) {
         for (j, &v) in row.iter().enumerate() {
             if j > 0 {
                 out.push(b',');
             }
-            out.extend_from_slice(shortest(&mut text, v));
+            push_shortest(out, &mut text, v);
         }
         out.push(b'\n');
     }
 }
 
-/// The shortest text that parses back to `v` (NaN and ±inf as Rust prints them: `NaN`, `inf`,
-/// `-inf`).
-fn shortest(text: &mut ryu::Buffer, v: f64) -> &[u8] {
+/// Appends the shortest text that parses back to `v` (NaN and ±inf as Rust prints them: `NaN`,
+/// `inf`, `-inf`).
+fn push_shortest(out: &mut Vec<u8>, text: &mut zmij::Buffer, v: f64) {
     let s = text.format(v).as_bytes();
-    s.strip_suffix(b".0").unwrap_or(s)
+    let s = s.strip_suffix(b".0").unwrap_or(s);
+    // zmij writes a positive exponent (|v| >= 1e16) with its sign, ryu (the files before) not.
+    if v.abs() >= 1e16
+        && let Some(plus) = s.iter().position(|&b| b == b'+')
+    {
+        out.extend_from_slice(&s[..plus]);
+        out.extend_from_slice(&s[plus + 1..]);
+    } else {
+        out.extend_from_slice(s);
+    }
 }
 
 /// Writes the time series as `timeseries.parquet` ([`crate::parquet_columns`]): the columns

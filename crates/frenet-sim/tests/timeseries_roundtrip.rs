@@ -83,6 +83,11 @@ fn awkward_doubles_read_back_bit_for_bit() {
     // Integral values without a trailing ".0", the non-finite ones as Rust prints them.
     let first = text.lines().nth(1).unwrap();
     assert!(first.starts_with("0,-0,1,-30,0.1,"), "{first}");
+    // A positive exponent without its sign, as the files have always had it.
+    assert!(
+        first.contains(",1e-7,1.5e16,1.2345678901234568e17,"),
+        "{first}"
+    );
     // NaN has many bit patterns: the canonical one reads back as itself, as NaN.
     rec.data = vec![f64::NAN; rec.width];
     let mut csv = Vec::new();

@@ -4,6 +4,7 @@
 # into the simulation (`Simulation::run`) and `write_results`, inclusive instruction counts.
 # Usage: tools/bench-output.sh [FRENET ...]   (default target/release/frenet; several binaries,
 # e.g. a copy built from the commit before, are measured in the same session, side by side).
+# ROUNDS (default 4) rounds of RUNS (default 6) runs of each, the binaries' order alternating.
 # Needs hyperfine (apt-get install hyperfine) and valgrind. Writes only into a mktemp -d dir.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -12,17 +13,37 @@ BINS=("$@")
 SCRATCH=$(mktemp -d)
 trap 'rm -rf "$SCRATCH"' EXIT
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores"
-ARGS=()
-for b in "${BINS[@]}"; do
-  ARGS+=("$b run --out $SCRATCH/all --force -q" "$b run --out $SCRATCH/np --force -q --no-plots")
+# Rounds of a few runs each, the binaries' order alternating from round to round, so that a
+# change of load (2 cores shared with other builders) hits every binary alike.
+for ((r = 1; r <= ${ROUNDS:-4}; r++)); do
+  ORDER=("${BINS[@]}")
+  if ((r % 2 == 0)); then
+    ORDER=()
+    for ((i = ${#BINS[@]} - 1; i >= 0; i--)); do ORDER+=("${BINS[$i]}"); done
+  fi
+  for k in "${!ORDER[@]}"; do
+    b=${ORDER[$k]}
+    hyperfine -N -w 1 -r "${RUNS:-6}" --export-json "$SCRATCH/h.$r.$k.json" \
+      "$b run --out $SCRATCH/all --force -q" "$b run --out $SCRATCH/np --force -q --no-plots" >/dev/null
+  done
 done
-hyperfine -N -w 3 -r "${RUNS:-20}" --export-json "$SCRATCH/h.json" "${ARGS[@]}" >/dev/null
-python3 - "$SCRATCH/h.json" <<'EOF'
-import json, sys, statistics
-for r in json.load(open(sys.argv[1]))["results"]:
-    t = r["times"]
-    print(f"{r['command']:<90} min {min(t):.3f} s  median {statistics.median(t):.3f} s  "
-          f"user {r['user']:.3f} s  system {r['system']:.3f} s")
+python3 - "$SCRATCH" "${BINS[@]}" <<'EOF'
+import glob, json, os, statistics, sys
+scratch, bins = sys.argv[1], sys.argv[2:]
+runs = {}
+for f in sorted(glob.glob(os.path.join(scratch, "h.*.json"))):
+    for r in json.load(open(f))["results"]:
+        e = runs.setdefault(r["command"], {"t": [], "user": [], "system": []})
+        e["t"] += r["times"]
+        e["user"].append(r["user"])
+        e["system"].append(r["system"])
+for b in bins:
+    for c, e in runs.items():
+        if c.startswith(b + " "):
+            t = e["t"]
+            print(f"{c:<90} min {min(t):.3f} s  median {statistics.median(t):.3f} s  "
+                  f"user {statistics.mean(e['user']):.3f} s  system {statistics.mean(e['system']):.3f} s"
+                  f"  ({len(t)} runs)")
 EOF
 for b in "${BINS[@]}"; do
   valgrind --tool=callgrind --callgrind-out-file="$SCRATCH/cg.out" \

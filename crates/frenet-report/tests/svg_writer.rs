@@ -9,7 +9,6 @@ use frenet_report::{
     Band, Figure, Heatmap, Histogram, LineStyle, Marker, Panel, Path3d, Path3dSeries, Scatter,
     ScatterGroup, Series,
 };
-use plotters::coord::Shift;
 use plotters::prelude::*;
 
 macro_rules! compare {

@@ -24,6 +24,7 @@ pub mod pid;
 pub mod projection;
 pub mod stage;
 pub mod sym3;
+pub mod sym6;
 
 pub use cascade::Cascade;
 pub use computed_torque::{ComputedTorque, NominalFriction};

@@ -4,11 +4,12 @@
 //! [position in SF coordinates; orientation] solved as eq. (14) is.
 
 use frenet_math::frame::Frame;
-use nalgebra::{Cholesky, Matrix6, U6, Vector6};
+use nalgebra::{Matrix6, Vector6};
 
 use crate::kinematic::{KinematicController, KinematicReport};
 use crate::math::{Mat3, Mat3xN, Vec3, VecN};
 use crate::path_coords::PathCoords;
+use crate::sym6::{self, Ldl6};
 
 /// An axis of the Serret–Frenet frame with a sign: index 0 = T, 1 = N, 2 = B.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,6 +55,10 @@ pub struct OrientationTask {
     pub k_o: f64,
 }
 
+/// sin θ below which θ/sin θ = asin(s)/s is summed as its series (θ < 2.87°, cos θ > 0): through
+/// s¹⁰ the remainder is < 231/13312·s¹² < 5e-18 relative, below rounding, and no atan2 is needed.
+const SERIES_SIN: f64 = 0.05;
+
 /// e = log(E)^∨ for a rotation E: the rotation vector (axis × angle, angle in [0, π]).
 pub fn log_vee(e: &Mat3) -> Vec3 {
     let v = 0.5
@@ -63,16 +68,19 @@ pub fn log_vee(e: &Mat3) -> Vec3 {
             e[(1, 0)] - e[(0, 1)],
         );
     let c = 0.5 * (e.trace() - 1.0);
-    let s = v.norm();
+    let s2 = v.norm_squared();
+    if c > 0.0 && s2 < SERIES_SIN * SERIES_SIN {
+        // θ/sin θ = Σ (2k)!/(4ᵏ(k!)²(2k+1)) s²ᵏ (θ = asin s for θ < π/2).
+        let f = 1.0
+            + s2 * (1.0 / 6.0
+                + s2 * (3.0 / 40.0
+                    + s2 * (5.0 / 112.0 + s2 * (35.0 / 1152.0 + s2 * (63.0 / 2816.0)))));
+        return v * f;
+    }
+    let s = s2.sqrt();
     let theta = s.atan2(c);
     if c > -0.99 {
-        // θ/sin θ, with its series near 0.
-        let f = if s < 1e-8 {
-            1.0 + theta * theta / 6.0
-        } else {
-            theta / s
-        };
-        return v * f;
+        return v * (theta / s);
     }
     // Near π: the axis from the symmetric part, (E + Eᵀ)/2 = cos θ I + (1 − cos θ) u uᵀ.
     let b = (0.5 * (e + e.transpose()) - Mat3::identity() * c) / (1.0 - c);
@@ -112,15 +120,14 @@ pub struct OrientationCoords {
     pub f_o: Vec3,
     /// R̃ = SᵀR of the last update.
     pub r_rel: Mat3,
-    /// The error angle [rad]: ‖e‖ (full) or ∠(a, S b) (axis).
-    pub angle: f64,
+    /// The tool axis ã = R̃ t and its goal b in SF coordinates (axis goal; zero for the full
+    /// goal), for [`OrientationCoords::angle`].
+    pub axis: (Vec3, Vec3),
     /// R_0 of a full goal given as "the initial relative orientation", once known.
     pub r_0_initial: Option<Mat3>,
-    /// The eigenvector estimate of λ_min(J Jᵀ), carried from tick to tick (warm start).
+    /// The unit eigenvector estimate of λ_min(J Jᵀ), carried from tick to tick: the warm start
+    /// and the shift of the next inverse iteration ([`sym6::min_eigenvalue`]).
     pub min_eigenvector: Vector6<f64>,
-    /// λ_min(J Jᵀ) of the last tick (0 before the first): the shift of the next inverse
-    /// iteration.
-    pub min_eigenvalue: f64,
 }
 
 impl OrientationCoords {
@@ -131,10 +138,9 @@ impl OrientationCoords {
             l_o: Mat3xN::zeros(n),
             f_o: Vec3::zeros(),
             r_rel: Mat3::identity(),
-            angle: 0.0,
+            axis: (Vec3::zeros(), Vec3::zeros()),
             r_0_initial: None,
-            min_eigenvector: Vector6::new(1.0, 0.9, 0.8, 0.7, 0.6, 0.5),
-            min_eigenvalue: 0.0,
+            min_eigenvector: sym6::start_vector(),
         }
     }
 
@@ -162,7 +168,6 @@ impl OrientationCoords {
                 };
                 self.rows = 3;
                 self.e = log_vee(&(self.r_rel * r_0.transpose()));
-                self.angle = self.e.norm();
                 self.f_o = f_rel;
                 for (lc, jc) in self
                     .l_o
@@ -182,7 +187,7 @@ impl OrientationCoords {
                 self.rows = 2;
                 self.e = Vec3::new(a[i], a[k], 0.0);
                 let b = along.vector();
-                self.angle = a.cross(&b).norm().atan2(a.dot(&b));
+                self.axis = (a, b);
                 let fa = f_rel.cross(&a);
                 self.f_o = Vec3::new(fa[i], fa[k], 0.0);
                 for (lc, jc) in self
@@ -199,6 +204,19 @@ impl OrientationCoords {
     }
 }
 
+impl OrientationCoords {
+    /// The error angle of the last update [rad]: ‖e‖ (full) or ∠(ã, b) (axis). Not used by
+    /// the law, so computed only when asked (an atan2 for the axis goal).
+    pub fn angle(&self) -> f64 {
+        if self.rows == 3 {
+            self.e.norm()
+        } else {
+            let (a, b) = self.axis;
+            a.cross(&b).norm().atan2(a.dot(&b))
+        }
+    }
+}
+
 /// Column j of the stacked task Jacobian J = [L; L_o] (6 entries; the last is 0 for the axis goal).
 #[inline(always)]
 fn column(pc: &PathCoords, oc: &OrientationCoords, j: usize) -> Vector6<f64> {
@@ -206,53 +224,12 @@ fn column(pc: &PathCoords, oc: &OrientationCoords, j: usize) -> Vector6<f64> {
     Vector6::new(l[0], l[1], l[2], o[0], o[1], o[2])
 }
 
-/// The fraction of the last tick's λ_min the inverse iteration is shifted by.
-const SHIFT_FRACTION: f64 = 0.9;
-
-/// λ_min of a symmetric positive semi-definite 6×6 matrix by inverse iteration from `x` (the
-/// last tick's eigenvector: A changes little from tick to tick), until the Rayleigh quotient
-/// settles to 1e-12 relative (at most 12 steps); an upper bound of λ_min. The iteration runs on
-/// A − σ₀I with σ₀ = 0.9·λ_min of the last tick (`lambda_prev`) when that matrix is still
-/// positive definite — its Cholesky factor exists exactly when σ₀ < λ_min, so the iteration
-/// still finds λ_min, at the rate (λ_min − σ₀)/(λ₂ − σ₀) instead of λ_min/λ₂ (about 2 steps
-/// instead of 11 on the paper helix) — else on A itself (`chol`). `mask` zeroes the padded
-/// component of the axis goal (its unit diagonal is not an eigenvalue of the task, and is not
-/// shifted). Leaves the eigenvector estimate in `x`.
-fn min_eigenvalue6(
-    a: &Matrix6<f64>,
-    chol: &Cholesky<f64, U6>,
-    mask: &Vector6<f64>,
-    x: &mut Vector6<f64>,
-    lambda_prev: f64,
-) -> f64 {
-    let shift = SHIFT_FRACTION * lambda_prev;
-    let shifted = (shift > 0.0)
-        .then(|| Cholesky::new(a - Matrix6::from_diagonal(&(mask * shift))))
-        .flatten();
-    let factor = shifted.as_ref().unwrap_or(chol);
-    let mut lambda = f64::INFINITY;
-    for _ in 0..12 {
-        let mut y = x.component_mul(mask);
-        factor.solve_mut(&mut y);
-        let n = y.norm();
-        if !(n.is_finite() && n > 0.0) {
-            *x = Vector6::new(1.0, 0.9, 0.8, 0.7, 0.6, 0.5);
-            return 0.0;
-        }
-        *x = (y / n).component_mul(mask);
-        let l = x.dot(&(a * *x));
-        let settled = (lambda - l).abs() <= 1e-12 * l.abs();
-        lambda = l;
-        if settled {
-            break;
-        }
-    }
-    lambda.max(0.0)
-}
-
 /// The stacked law, eq. (27): q̇_ref = J#(v) with J = [L; L_o], v = [ḋ_d − K_k e_d − F;
 /// −k_o e − F_o], J# = Jᵀ(JJᵀ + μ²I)⁻¹ (μ = 0 without damping), and the null-space term
-/// (I − J#J) z of [`KinematicController`]. σ_min is that of J. Allocation-free.
+/// (I − J#J) z of [`KinematicController`]. σ_min is that of J, by [`sym6::min_eigenvalue`]
+/// (to ~1e-12 relative, see there). One LDLᵀ of A serves the solves and the iteration's
+/// fallback; a second of A − σ₀I the iteration; a third of A + μ²I only while damping acts.
+/// Allocation-free.
 #[allow(clippy::too_many_arguments)]
 pub fn stacked_q_dot_ref_into(
     law: &KinematicController,
@@ -279,6 +256,9 @@ pub fn stacked_q_dot_ref_into(
         // The padded row: an identity entry keeps A invertible and leaves the rest untouched.
         a[(5, 5)] = 1.0;
         mask[5] = 0.0;
+        if oc.min_eigenvector[5] != 0.0 {
+            oc.min_eigenvector = oc.min_eigenvector.component_mul(&mask).normalize();
+        }
     }
     let fail = |sigma_min, mu2| KinematicReport {
         e_d,
@@ -286,33 +266,36 @@ pub fn stacked_q_dot_ref_into(
         mu2,
         regular: false,
     };
-    let Some(chol) = Cholesky::new(a) else {
+    let Some(a_factor) = Ldl6::new(&a, &Vector6::zeros()) else {
         q_dot_ref.fill(0.0);
         return fail(0.0, 0.0);
     };
-    let lambda_min = min_eigenvalue6(&a, &chol, &mask, &mut oc.min_eigenvector, oc.min_eigenvalue);
-    oc.min_eigenvalue = lambda_min;
-    let sigma_min = lambda_min.sqrt();
+    let v_p = d_dot_d - law.k_k.component_mul(&e_d) - pc.f;
+    let v_o = -k_o * oc.e - oc.f_o;
+    let v = Vector6::new(v_p[0], v_p[1], v_p[2], v_o[0], v_o[1], v_o[2]).component_mul(&mask);
+    // The undamped solve does not wait for σ_min: issued first, it overlaps the iteration.
+    let mut w = a_factor.solve(&v);
+    let eig = sym6::min_eigenvalue(&a, &a_factor, &mask, &mut oc.min_eigenvector);
+    let sigma_min = eig.lambda.sqrt();
     let oc = &*oc;
     let mut mu2 = 0.0;
-    let mut chol = chol;
+    let mut factor = a_factor;
     if let Some(dls) = &law.damping
         && sigma_min < dls.sigma_threshold
     {
         mu2 = (1.0 - (sigma_min / dls.sigma_threshold).powi(2)) * dls.mu_max.powi(2);
-        let damped = a + Matrix6::from_diagonal(&(mask * mu2));
-        match Cholesky::new(damped) {
-            Some(c) => chol = c,
+        // A + μ²I = A − diag(−μ²) on the task's components.
+        match Ldl6::new(&a, &(mask * -mu2)) {
+            Some(f) => {
+                factor = f;
+                w = factor.solve(&v);
+            }
             None => {
                 q_dot_ref.fill(0.0);
                 return fail(sigma_min, mu2);
             }
         }
     }
-    let v_p = d_dot_d - law.k_k.component_mul(&e_d) - pc.f;
-    let v_o = -k_o * oc.e - oc.f_o;
-    let v = Vector6::new(v_p[0], v_p[1], v_p[2], v_o[0], v_o[1], v_o[2]).component_mul(&mask);
-    let w = chol.solve(&v);
     for j in 0..n {
         q_dot_ref[j] = column(pc, oc, j).dot(&w);
     }
@@ -323,7 +306,7 @@ pub fn stacked_q_dot_ref_into(
             scratch[j] = -ns.gain * (q[j] - ns.q_posture[j]);
             jz += column(pc, oc, j) * scratch[j];
         }
-        let w = chol.solve(&jz.component_mul(&mask));
+        let w = factor.solve(&jz.component_mul(&mask));
         for j in 0..n {
             q_dot_ref[j] += scratch[j] - column(pc, oc, j).dot(&w);
         }

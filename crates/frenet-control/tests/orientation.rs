@@ -102,6 +102,30 @@ fn log_vee_inverts_exp_from_zero_to_pi() {
     }
 }
 
+/// Below 2.87° log_vee sums θ/sin θ as its series instead of atan2: equal to the atan2 form
+/// θ/sin θ·v (computed here from the same E) to rounding, on both sides of the switch.
+#[test]
+fn log_vee_series_equals_the_atan2_form() {
+    for k in 0..=400 {
+        let theta = 0.06 * (k as f64 / 400.0).powi(3) + 1e-12;
+        let u = Vec3::new(0.3, -0.5 + 0.002 * k as f64, 0.8).normalize();
+        let e = exp(u * theta);
+        let v = 0.5
+            * Vec3::new(
+                e[(2, 1)] - e[(1, 2)],
+                e[(0, 2)] - e[(2, 0)],
+                e[(1, 0)] - e[(0, 1)],
+            );
+        let (s, c) = (v.norm(), 0.5 * (e.trace() - 1.0));
+        let want = v * (s.atan2(c) / s);
+        let got = log_vee(&e);
+        assert!(
+            (got - want).norm() <= 4.0 * f64::EPSILON * want.norm(),
+            "θ = {theta}: {got} vs {want}"
+        );
+    }
+}
+
 /// Along q(t) = q0 + v t, R(t) = exp(t [G v]×) R_c, s(t) = s0 + ṡ t: central differences of R̃,
 /// e (full) and e (axis) against ω̃ = L_o v + F_o, J_l⁻¹(e) ω̃ and L_a v + F_a.
 #[test]
@@ -251,7 +275,7 @@ fn axis_error_decays_at_k_o_for_b_and_minus_n() {
                 "b {index} {sign}, t = {t}: {e} vs {want}"
             );
         }
-        assert!(st.orient.angle < 0.5 * (-k_o * 0.9f64).exp());
+        assert!(st.orient.angle() < 0.5 * (-k_o * 0.9f64).exp());
     }
 }
 

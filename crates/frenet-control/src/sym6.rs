@@ -1,0 +1,263 @@
+//! Symmetric positive definite 6×6 matrices (the stacked task's J·Jᵀ, docs/orientation.md):
+//! an LDLᵀ factorization whose solves multiply by stored reciprocal pivots (no square root, no
+//! division after the six of the factorization), and λ_min by inverse iteration warm-started
+//! from the last tick. Allocation-free.
+
+use nalgebra::{Matrix6, Vector6};
+
+/// A − diag(shift) = L D Lᵀ, L unit lower triangular, D > 0.
+#[derive(Clone, Copy, Debug)]
+pub struct Ldl6 {
+    /// L below the diagonal, `l[i][k]` for k < i.
+    l: [[f64; 6]; 6],
+    /// 1/D.
+    d_inv: [f64; 6],
+}
+
+impl Ldl6 {
+    /// The factor of A − diag(shift) (only A's lower triangle is read), or `None` when that
+    /// matrix is not positive definite: a symmetric matrix is so exactly when every pivot of
+    /// its LDLᵀ is > 0 (NaN refused too).
+    #[inline]
+    pub fn new(a: &Matrix6<f64>, shift: &Vector6<f64>) -> Option<Self> {
+        let mut l = [[0.0; 6]; 6];
+        let mut d = [0.0; 6];
+        let mut d_inv = [0.0; 6];
+        for j in 0..6 {
+            // w_k = L_jk D_k, so D_j = A_jj − Σ L_jk w_k and L_ij = (A_ij − Σ L_ik w_k)/D_j.
+            let mut w = [0.0; 6];
+            let mut dj = a[(j, j)] - shift[j];
+            for k in 0..j {
+                w[k] = l[j][k] * d[k];
+                dj -= l[j][k] * w[k];
+            }
+            if !(dj > 0.0) {
+                return None;
+            }
+            d[j] = dj;
+            let r = 1.0 / dj;
+            d_inv[j] = r;
+            for i in j + 1..6 {
+                let mut s = a[(i, j)];
+                for k in 0..j {
+                    s -= l[i][k] * w[k];
+                }
+                l[i][j] = s * r;
+            }
+        }
+        Some(Ldl6 { l, d_inv })
+    }
+
+    /// x = (L D Lᵀ)⁻¹ b: two unit-triangular substitutions and a scaling.
+    #[inline]
+    pub fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
+        let mut y = [b[0], b[1], b[2], b[3], b[4], b[5]];
+        for i in 1..6 {
+            for k in 0..i {
+                y[i] -= self.l[i][k] * y[k];
+            }
+        }
+        for (yi, r) in y.iter_mut().zip(self.d_inv) {
+            *yi *= r;
+        }
+        for i in (0..5).rev() {
+            for k in i + 1..6 {
+                y[i] -= self.l[k][i] * y[k];
+            }
+        }
+        Vector6::from(y)
+    }
+}
+
+/// The relative margin of the shift below the warm Rayleigh quotient (see [`min_eigenvalue`]).
+pub const SHIFT_MARGIN: f64 = 1e-4;
+
+/// Settled when successive Rayleigh quotients agree to this, relative.
+const SETTLED: f64 = 1e-12;
+
+/// At most this many inverse-iteration steps.
+const MAX_STEPS: usize = 32;
+
+/// λ_min of a symmetric positive definite 6×6 matrix A and how it was found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MinEigen {
+    /// The Rayleigh quotient of the last iterate: an upper bound of λ_min (up to rounding,
+    /// ≈ ε‖A‖), ≥ 0.
+    pub lambda: f64,
+    /// Whether the shifted factor existed (else the iteration ran on A's own factor).
+    pub shifted: bool,
+    /// Inverse-iteration steps taken.
+    pub steps: usize,
+}
+
+/// λ_min(A) by inverse iteration from `x` (unit, the last tick's eigenvector: A changes little
+/// from tick to tick, so its Rayleigh quotient ρ₀ = xᵀAx is already within ~1e-6 relative of
+/// λ_min on the paper helix). The iteration runs on A − σ₀I with σ₀ = (1 − 1e-4)·ρ₀ when
+/// that matrix is positive definite — its factor exists exactly when σ₀ < λ_min — so each step
+/// shrinks the eigenvector error by (λ_min − σ₀)/(λ₂ − σ₀) ≤ 1e-4·ρ₀/(λ₂ − λ_min) (≤ 2e-3 on
+/// the paper helix, where λ₂/λ_min ≥ 1.057) and two steps settle; otherwise (the first tick, a
+/// sudden change of A) on A's own factor `a_factor`, at the rate λ_min/λ₂. Stops when
+/// successive Rayleigh quotients agree to 1e-12 relative, or after 32 steps. The Rayleigh
+/// quotient of z = y/‖y‖, y = (A − σI)⁻¹x, is σ + xᵀy/‖y‖² (no product with A).
+/// `mask` zeroes the padded component of the axis goal (its unit diagonal is not an eigenvalue
+/// of the task, and is not shifted). Leaves the eigenvector estimate in `x`.
+pub fn min_eigenvalue(
+    a: &Matrix6<f64>,
+    a_factor: &Ldl6,
+    mask: &Vector6<f64>,
+    x: &mut Vector6<f64>,
+) -> MinEigen {
+    let rho_0 = x.dot(&(a * *x));
+    let sigma_0 = (1.0 - SHIFT_MARGIN) * rho_0;
+    let shifted = (sigma_0 > 0.0)
+        .then(|| Ldl6::new(a, &(mask * sigma_0)))
+        .flatten();
+    let (factor, sigma) = match &shifted {
+        Some(f) => (f, sigma_0),
+        None => (a_factor, 0.0),
+    };
+    let mut lambda = rho_0;
+    let mut steps = 0;
+    while steps < MAX_STEPS {
+        steps += 1;
+        let y = factor.solve(x);
+        let n2 = y.norm_squared();
+        if !(n2.is_finite() && n2 > 0.0) {
+            *x = start_vector();
+            return MinEigen {
+                lambda: 0.0,
+                shifted: shifted.is_some(),
+                steps,
+            };
+        }
+        let r = 1.0 / n2.sqrt();
+        let l = sigma + x.dot(&y) * (r * r);
+        *x = (y * r).component_mul(mask);
+        let settled = (lambda - l).abs() <= SETTLED * l.abs();
+        lambda = l;
+        if settled {
+            break;
+        }
+    }
+    MinEigen {
+        lambda: lambda.max(0.0),
+        shifted: shifted.is_some(),
+        steps,
+    }
+}
+
+/// The eigenvector estimate before the first tick (any vector not ⊥ the eigenvector does).
+pub fn start_vector() -> Vector6<f64> {
+    Vector6::new(1.0, 0.9, 0.8, 0.7, 0.6, 0.5).normalize()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Uniform numbers in [−0.5, 0.5) from a xorshift generator.
+    fn rng(state: &mut u64) -> f64 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    }
+
+    /// J Jᵀ of a random 6×7 J.
+    fn spd(state: &mut u64) -> Matrix6<f64> {
+        let j = nalgebra::SMatrix::<f64, 6, 7>::from_fn(|_, _| rng(state));
+        j * j.transpose()
+    }
+
+    #[test]
+    fn ldl_solves_as_nalgebra_cholesky_and_refuses_indefinite_matrices() {
+        let mut st = 0x9e37_79b9_7f4a_7c15;
+        for _ in 0..200 {
+            let a = spd(&mut st);
+            let b = Vector6::from_fn(|_, _| rng(&mut st));
+            let ours = Ldl6::new(&a, &Vector6::zeros()).unwrap().solve(&b);
+            let want = a.cholesky().unwrap().solve(&b);
+            assert!(
+                (ours - want).norm() <= 1e-9 * want.norm(),
+                "{ours} vs {want}"
+            );
+            // Shifted just above / below λ_min: the factor exists exactly below.
+            let l_min = a.symmetric_eigenvalues().min();
+            let ones = Vector6::repeat(1.0);
+            assert!(Ldl6::new(&a, &(ones * (l_min * 1.001))).is_none());
+            assert!(Ldl6::new(&a, &(ones * (l_min * 0.999))).is_some());
+        }
+        let mut nan = Matrix6::identity();
+        nan[(3, 3)] = f64::NAN;
+        assert!(Ldl6::new(&nan, &Vector6::zeros()).is_none());
+    }
+
+    /// Q Λ Qᵀ with Q a random rotation (QR of a random matrix) and the given spectrum.
+    fn with_spectrum(state: &mut u64, spectrum: [f64; 6]) -> Matrix6<f64> {
+        let q = Matrix6::from_fn(|_, _| rng(state)).qr().q();
+        q * Matrix6::from_diagonal(&Vector6::from(spectrum)) * q.transpose()
+    }
+
+    /// Over a slowly changing sequence of matrices (as along a path) λ_min equals the symmetric
+    /// eigensolver's, on the shifted path in at most 3 steps; after a jump to an unrelated
+    /// matrix (the warm start useless: ρ₀ > λ_min, no shifted factor) the fallback on A's own
+    /// factor still converges, and the next ticks are shifted again. Always an upper bound, up to rounding (ε‖A‖).
+    #[test]
+    fn min_eigenvalue_follows_a_sequence_and_falls_back_after_a_jump() {
+        let mut st = 0x2545_f491_4f6c_dd1d;
+        let (a0, a1) = (spd(&mut st), spd(&mut st));
+        let b = with_spectrum(&mut st, [0.01, 0.03, 0.2, 0.5, 1.0, 3.0]);
+        let ones = Vector6::repeat(1.0);
+        let mut x = start_vector();
+        let mut fallbacks = Vec::new();
+        for k in 0..160 {
+            let a = if k < 100 {
+                let t = k as f64 * 1e-3;
+                a0 * (1.0 - t) + a1 * t
+            } else {
+                // The jump at tick 100, then a slow drift.
+                b + a0 * ((k - 100) as f64 * 1e-4)
+            };
+            let f = Ldl6::new(&a, &Vector6::zeros()).unwrap();
+            let got = min_eigenvalue(&a, &f, &ones, &mut x);
+            let want = a.symmetric_eigenvalues().min();
+            assert!(
+                (got.lambda - want).abs() <= 1e-10 * want
+                    && got.lambda >= want - 16.0 * f64::EPSILON * a.norm(),
+                "tick {k}: {got:?} vs {want}"
+            );
+            if got.shifted {
+                assert!(got.steps <= 3, "tick {k}: {got:?}");
+            } else {
+                fallbacks.push(k);
+            }
+        }
+        assert_eq!(fallbacks, [0, 100]);
+    }
+
+    /// The axis goal's padded component: masked out of the iteration, its unit diagonal not
+    /// taken for an eigenvalue even when it is the smallest.
+    #[test]
+    fn masked_component_is_not_an_eigenvalue() {
+        let mut st = 0x1234_5678_9abc_def1;
+        let j = nalgebra::SMatrix::<f64, 5, 7>::from_fn(|_, _| 3.0 * rng(&mut st));
+        let a5 = j * j.transpose();
+        let mut a = Matrix6::identity() * 1e-3;
+        a.fixed_view_mut::<5, 5>(0, 0).copy_from(&a5);
+        let mask = Vector6::new(1.0, 1.0, 1.0, 1.0, 1.0, 0.0);
+        let f = Ldl6::new(&a, &Vector6::zeros()).unwrap();
+        let mut x = start_vector().component_mul(&mask);
+        for _ in 0..3 {
+            let got = min_eigenvalue(&a, &f, &mask, &mut x);
+            let want = a5.symmetric_eigenvalues().min();
+            assert!(
+                want > 1e-2,
+                "the test needs the padding below λ_min: {want}"
+            );
+            assert!(
+                (got.lambda - want).abs() <= 1e-10 * want,
+                "{got:?} vs {want}"
+            );
+        }
+    }
+}

@@ -244,13 +244,15 @@ pub fn stacked_q_dot_ref_into(
 ) -> KinematicReport {
     let n = pc.l.ncols();
     let e_d = pc.d - d_d;
-    // A = J Jᵀ: rank-1 updates of the lower triangle only, mirrored once.
+    // A = J Jᵀ = Σ c_j c_jᵀ, both triangles (the product A x needs them; 2-wide vectors make
+    // the upper one nearly free, and c_i c_k = c_k c_i keeps A exactly symmetric).
     let mut a = Matrix6::zeros();
     for j in 0..n {
         let c = column(pc, oc, j);
-        a.syger(1.0, &c, &c, 1.0);
+        for k in 0..6 {
+            a.column_mut(k).axpy(c[k], &c, 1.0);
+        }
     }
-    a.fill_upper_triangle_with_lower_triangle();
     let mut mask = Vector6::repeat(1.0);
     if oc.rows == 2 {
         // The padded row: an identity entry keeps A invertible and leaves the rest untouched.

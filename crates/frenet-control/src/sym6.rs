@@ -14,37 +14,67 @@ pub struct Ldl6 {
     d_inv: [f64; 6],
 }
 
+/// Pivot j of the factorization (left-looking): w_k = L_jk D_k, D_j = A_jj − σ_j − Σ L_jk w_k,
+/// L_ij = (A_ij − Σ L_ik w_k)/D_j. A macro so that every loop bound is a constant and the
+/// whole factorization unrolls (a loop over j does not).
+macro_rules! pivot {
+    ($a:ident, $shift:ident, $l:ident, $d:ident, $d_inv:ident, $j:literal) => {{
+        let mut w = [0.0; $j];
+        let mut dj = $a[($j, $j)] - $shift[$j];
+        for k in 0..$j {
+            w[k] = $l[$j][k] * $d[k];
+            dj -= $l[$j][k] * w[k];
+        }
+        if !(dj > 0.0) {
+            return None;
+        }
+        $d[$j] = dj;
+        let r = 1.0 / dj;
+        $d_inv[$j] = r;
+        for i in $j + 1..6 {
+            let mut s = $a[(i, $j)];
+            for k in 0..$j {
+                s -= $l[i][k] * w[k];
+            }
+            $l[i][$j] = s * r;
+        }
+    }};
+}
+
+/// Row i of the forward substitution L y = b (unit diagonal).
+macro_rules! forward {
+    ($y:ident, $l:expr, $i:literal) => {
+        for k in 0..$i {
+            $y[$i] -= $l[$i][k] * $y[k];
+        }
+    };
+}
+
+/// Row i of the back substitution Lᵀ x = y (unit diagonal).
+macro_rules! back {
+    ($y:ident, $l:expr, $i:literal) => {
+        for k in $i + 1..6 {
+            $y[$i] -= $l[k][$i] * $y[k];
+        }
+    };
+}
+
 impl Ldl6 {
     /// The factor of A − diag(shift) (only A's lower triangle is read), or `None` when that
     /// matrix is not positive definite: a symmetric matrix is so exactly when every pivot of
     /// its LDLᵀ is > 0 (NaN refused too).
     #[inline]
+    #[allow(unused_assignments)] // the last pivot's D is not read again
     pub fn new(a: &Matrix6<f64>, shift: &Vector6<f64>) -> Option<Self> {
         let mut l = [[0.0; 6]; 6];
         let mut d = [0.0; 6];
         let mut d_inv = [0.0; 6];
-        for j in 0..6 {
-            // w_k = L_jk D_k, so D_j = A_jj − Σ L_jk w_k and L_ij = (A_ij − Σ L_ik w_k)/D_j.
-            let mut w = [0.0; 6];
-            let mut dj = a[(j, j)] - shift[j];
-            for k in 0..j {
-                w[k] = l[j][k] * d[k];
-                dj -= l[j][k] * w[k];
-            }
-            if !(dj > 0.0) {
-                return None;
-            }
-            d[j] = dj;
-            let r = 1.0 / dj;
-            d_inv[j] = r;
-            for i in j + 1..6 {
-                let mut s = a[(i, j)];
-                for k in 0..j {
-                    s -= l[i][k] * w[k];
-                }
-                l[i][j] = s * r;
-            }
-        }
+        pivot!(a, shift, l, d, d_inv, 0);
+        pivot!(a, shift, l, d, d_inv, 1);
+        pivot!(a, shift, l, d, d_inv, 2);
+        pivot!(a, shift, l, d, d_inv, 3);
+        pivot!(a, shift, l, d, d_inv, 4);
+        pivot!(a, shift, l, d, d_inv, 5);
         Some(Ldl6 { l, d_inv })
     }
 
@@ -52,19 +82,19 @@ impl Ldl6 {
     #[inline]
     pub fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
         let mut y = [b[0], b[1], b[2], b[3], b[4], b[5]];
-        for i in 1..6 {
-            for k in 0..i {
-                y[i] -= self.l[i][k] * y[k];
-            }
-        }
+        forward!(y, self.l, 1);
+        forward!(y, self.l, 2);
+        forward!(y, self.l, 3);
+        forward!(y, self.l, 4);
+        forward!(y, self.l, 5);
         for (yi, r) in y.iter_mut().zip(self.d_inv) {
             *yi *= r;
         }
-        for i in (0..5).rev() {
-            for k in i + 1..6 {
-                y[i] -= self.l[k][i] * y[k];
-            }
-        }
+        back!(y, self.l, 4);
+        back!(y, self.l, 3);
+        back!(y, self.l, 2);
+        back!(y, self.l, 1);
+        back!(y, self.l, 0);
         Vector6::from(y)
     }
 }

@@ -268,7 +268,7 @@ pub fn stacked_q_dot_ref_into(
         mu2,
         regular: false,
     };
-    let Some(a_factor) = Ldl6::new(&a, &Vector6::zeros()) else {
+    let Some(factors) = sym6::Factors::new(&a, &mask, &oc.min_eigenvector) else {
         q_dot_ref.fill(0.0);
         return fail(0.0, 0.0);
     };
@@ -276,12 +276,12 @@ pub fn stacked_q_dot_ref_into(
     let v_o = -k_o * oc.e - oc.f_o;
     let v = Vector6::new(v_p[0], v_p[1], v_p[2], v_o[0], v_o[1], v_o[2]).component_mul(&mask);
     // The undamped solve does not wait for σ_min: issued first, it overlaps the iteration.
-    let mut w = a_factor.solve(&v);
-    let eig = sym6::min_eigenvalue(&a, &a_factor, &mask, &mut oc.min_eigenvector);
+    let mut w = factors.a.solve(&v);
+    let eig = sym6::min_eigenvalue(&factors, &mask, &mut oc.min_eigenvector);
     let sigma_min = eig.lambda.sqrt();
     let oc = &*oc;
     let mut mu2 = 0.0;
-    let mut factor = a_factor;
+    let mut factor = factors.a;
     if let Some(dls) = &law.damping
         && sigma_min < dls.sigma_threshold
     {

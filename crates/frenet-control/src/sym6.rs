@@ -8,35 +8,39 @@ use nalgebra::{Matrix6, Vector6};
 /// A − diag(shift) = L D Lᵀ, L unit lower triangular, D > 0.
 #[derive(Clone, Copy, Debug)]
 pub struct Ldl6 {
-    /// L below the diagonal, `l[i][k]` for k < i.
-    l: [[f64; 6]; 6],
+    /// L below the diagonal, packed by rows: L_ik (k < i) at i(i−1)/2 + k.
+    l: [f64; 15],
     /// 1/D.
     d_inv: [f64; 6],
 }
 
+/// The packed index of L_ik, k < i.
+const fn at(i: usize, k: usize) -> usize {
+    i * (i - 1) / 2 + k
+}
+
 /// Pivot j of the factorization (left-looking): w_k = L_jk D_k, D_j = A_jj − σ_j − Σ L_jk w_k,
-/// L_ij = (A_ij − Σ L_ik w_k)/D_j. A macro so that every loop bound is a constant and the
-/// whole factorization unrolls (a loop over j does not).
+/// L_ij = (A_ij − Σ L_ik w_k)/D_j; `ok` stays true while every pivot is > 0 (NaN fails). A
+/// macro so that every loop bound is a constant and the whole factorization unrolls (a loop
+/// over j does not); no early return, so that two factorizations can run in lockstep.
 macro_rules! pivot {
-    ($a:ident, $shift:ident, $l:ident, $d:ident, $d_inv:ident, $j:literal) => {{
+    ($a:ident, $shift:expr, $l:ident, $d:ident, $d_inv:ident, $ok:ident, $j:literal) => {{
         let mut w = [0.0; $j];
-        let mut dj = $a[($j, $j)] - $shift[$j];
+        let mut dj = $a[($j, $j)] - $shift;
         for k in 0..$j {
-            w[k] = $l[$j][k] * $d[k];
-            dj -= $l[$j][k] * w[k];
+            w[k] = $l[at($j, k)] * $d[k];
+            dj -= $l[at($j, k)] * w[k];
         }
-        if !(dj > 0.0) {
-            return None;
-        }
+        $ok &= dj > 0.0;
         $d[$j] = dj;
         let r = 1.0 / dj;
         $d_inv[$j] = r;
         for i in $j + 1..6 {
             let mut s = $a[(i, $j)];
             for k in 0..$j {
-                s -= $l[i][k] * w[k];
+                s -= $l[at(i, k)] * w[k];
             }
-            $l[i][$j] = s * r;
+            $l[at(i, $j)] = s * r;
         }
     }};
 }
@@ -45,7 +49,7 @@ macro_rules! pivot {
 macro_rules! forward {
     ($y:ident, $l:expr, $i:literal) => {
         for k in 0..$i {
-            $y[$i] -= $l[$i][k] * $y[k];
+            $y[$i] -= $l[at($i, k)] * $y[k];
         }
     };
 }
@@ -54,7 +58,7 @@ macro_rules! forward {
 macro_rules! back {
     ($y:ident, $l:expr, $i:literal) => {
         for k in $i + 1..6 {
-            $y[$i] -= $l[k][$i] * $y[k];
+            $y[$i] -= $l[at(k, $i)] * $y[k];
         }
     };
 }
@@ -66,16 +70,43 @@ impl Ldl6 {
     #[inline]
     #[allow(unused_assignments)] // the last pivot's D is not read again
     pub fn new(a: &Matrix6<f64>, shift: &Vector6<f64>) -> Option<Self> {
-        let mut l = [[0.0; 6]; 6];
-        let mut d = [0.0; 6];
-        let mut d_inv = [0.0; 6];
-        pivot!(a, shift, l, d, d_inv, 0);
-        pivot!(a, shift, l, d, d_inv, 1);
-        pivot!(a, shift, l, d, d_inv, 2);
-        pivot!(a, shift, l, d, d_inv, 3);
-        pivot!(a, shift, l, d, d_inv, 4);
-        pivot!(a, shift, l, d, d_inv, 5);
-        Some(Ldl6 { l, d_inv })
+        let (mut l, mut d, mut d_inv, mut ok) = ([0.0; 15], [0.0; 6], [0.0; 6], true);
+        pivot!(a, shift[0], l, d, d_inv, ok, 0);
+        pivot!(a, shift[1], l, d, d_inv, ok, 1);
+        pivot!(a, shift[2], l, d, d_inv, ok, 2);
+        pivot!(a, shift[3], l, d, d_inv, ok, 3);
+        pivot!(a, shift[4], l, d, d_inv, ok, 4);
+        pivot!(a, shift[5], l, d, d_inv, ok, 5);
+        ok.then_some(Ldl6 { l, d_inv })
+    }
+
+    /// The factors of A and of A − diag(shift), pivot by pivot in lockstep: the two chains of
+    /// six divisions are independent, so the CPU overlaps them. Each as [`Ldl6::new`] would
+    /// give it (the same operations).
+    #[inline]
+    #[allow(unused_assignments)] // the last pivot's D is not read again
+    pub fn pair(a: &Matrix6<f64>, shift: &Vector6<f64>) -> (Option<Self>, Option<Self>) {
+        let (mut l, mut d, mut d_inv, mut ok) = ([0.0; 15], [0.0; 6], [0.0; 6], true);
+        let (mut ls, mut ds, mut d_invs, mut oks) = ([0.0; 15], [0.0; 6], [0.0; 6], true);
+        pivot!(a, 0.0, l, d, d_inv, ok, 0);
+        pivot!(a, shift[0], ls, ds, d_invs, oks, 0);
+        pivot!(a, 0.0, l, d, d_inv, ok, 1);
+        pivot!(a, shift[1], ls, ds, d_invs, oks, 1);
+        pivot!(a, 0.0, l, d, d_inv, ok, 2);
+        pivot!(a, shift[2], ls, ds, d_invs, oks, 2);
+        pivot!(a, 0.0, l, d, d_inv, ok, 3);
+        pivot!(a, shift[3], ls, ds, d_invs, oks, 3);
+        pivot!(a, 0.0, l, d, d_inv, ok, 4);
+        pivot!(a, shift[4], ls, ds, d_invs, oks, 4);
+        pivot!(a, 0.0, l, d, d_inv, ok, 5);
+        pivot!(a, shift[5], ls, ds, d_invs, oks, 5);
+        (
+            ok.then_some(Ldl6 { l, d_inv }),
+            oks.then_some(Ldl6 {
+                l: ls,
+                d_inv: d_invs,
+            }),
+        )
     }
 
     /// x = (L D Lᵀ)⁻¹ b: two unit-triangular substitutions and a scaling.
@@ -120,58 +151,83 @@ pub struct MinEigen {
     pub steps: usize,
 }
 
+/// A's factor and the shifted one [`min_eigenvalue`] iterates with, from the warm start x.
+#[derive(Clone, Copy, Debug)]
+pub struct Factors {
+    /// The factor of A (the solves of the law use it too).
+    pub a: Ldl6,
+    /// The factor of A − σ₀I, if that matrix is positive definite and σ₀ > 0.
+    shifted: Option<Ldl6>,
+    sigma_0: f64,
+    rho_0: f64,
+}
+
+impl Factors {
+    /// ρ₀ = xᵀAx (x unit, zero where `mask` is), σ₀ = (1 − 1e-4)·ρ₀, and the factors of A and
+    /// of A − σ₀I in lockstep ([`Ldl6::pair`]). `None` when A is not positive definite.
+    #[inline]
+    pub fn new(a: &Matrix6<f64>, mask: &Vector6<f64>, x: &Vector6<f64>) -> Option<Self> {
+        let rho_0 = x.dot(&(a * x));
+        let sigma_0 = (1.0 - SHIFT_MARGIN) * rho_0;
+        let (a_factor, shifted) = Ldl6::pair(a, &(mask * sigma_0));
+        Some(Factors {
+            a: a_factor?,
+            shifted: shifted.filter(|_| sigma_0 > 0.0),
+            sigma_0,
+            rho_0,
+        })
+    }
+}
+
 /// λ_min(A) by inverse iteration from `x` (unit, the last tick's eigenvector: A changes little
 /// from tick to tick, so its Rayleigh quotient ρ₀ = xᵀAx is already within ~1e-6 relative of
 /// λ_min on the paper helix). The iteration runs on A − σ₀I with σ₀ = (1 − 1e-4)·ρ₀ when
 /// that matrix is positive definite — its factor exists exactly when σ₀ < λ_min — so each step
 /// shrinks the eigenvector error by (λ_min − σ₀)/(λ₂ − σ₀) ≤ 1e-4·ρ₀/(λ₂ − λ_min) (≤ 2e-3 on
 /// the paper helix, where λ₂/λ_min ≥ 1.057) and two steps settle; otherwise (the first tick, a
-/// sudden change of A) on A's own factor `a_factor`, at the rate λ_min/λ₂. Stops when
-/// successive Rayleigh quotients agree to 1e-12 relative, or after 32 steps. The Rayleigh
-/// quotient of z = y/‖y‖, y = (A − σI)⁻¹x, is σ + xᵀy/‖y‖² (no product with A).
-/// `mask` zeroes the padded component of the axis goal (its unit diagonal is not an eigenvalue
-/// of the task, and is not shifted). Leaves the eigenvector estimate in `x`.
-pub fn min_eigenvalue(
-    a: &Matrix6<f64>,
-    a_factor: &Ldl6,
-    mask: &Vector6<f64>,
-    x: &mut Vector6<f64>,
-) -> MinEigen {
-    let rho_0 = x.dot(&(a * *x));
-    let sigma_0 = (1.0 - SHIFT_MARGIN) * rho_0;
-    let shifted = (sigma_0 > 0.0)
-        .then(|| Ldl6::new(a, &(mask * sigma_0)))
-        .flatten();
-    let (factor, sigma) = match &shifted {
-        Some(f) => (f, sigma_0),
-        None => (a_factor, 0.0),
+/// sudden change of A) on A's own factor, at the rate λ_min/λ₂. Stops when successive
+/// Rayleigh quotients agree to 1e-12 relative, or after 32 steps. The iterates are not
+/// normalized inside the loop (no square root on the chain): for y = (A − σI)⁻¹x, the
+/// Rayleigh quotient of y is σ + xᵀy/yᵀy (no product with A). `mask` zeroes the padded
+/// component of the axis goal (its unit diagonal is not an eigenvalue of the task, and is not
+/// shifted). Leaves the unit eigenvector estimate in `x`.
+pub fn min_eigenvalue(f: &Factors, mask: &Vector6<f64>, x: &mut Vector6<f64>) -> MinEigen {
+    let (factor, sigma) = match &f.shifted {
+        Some(s) => (s, f.sigma_0),
+        None => (&f.a, 0.0),
     };
-    let mut lambda = rho_0;
+    let shifted = f.shifted.is_some();
+    let mut y = *x;
+    let mut lambda = f.rho_0;
     let mut steps = 0;
     while steps < MAX_STEPS {
         steps += 1;
-        let y = factor.solve(x);
-        let n2 = y.norm_squared();
+        let z = factor.solve(&y);
+        let n2 = z.norm_squared();
         if !(n2.is_finite() && n2 > 0.0) {
-            *x = start_vector();
+            *x = start_vector().component_mul(mask).normalize();
             return MinEigen {
                 lambda: 0.0,
-                shifted: shifted.is_some(),
+                shifted,
                 steps,
             };
         }
-        let r = 1.0 / n2.sqrt();
-        let l = sigma + x.dot(&y) * (r * r);
-        *x = (y * r).component_mul(mask);
+        let l = sigma + y.dot(&z) / n2;
+        y = z.component_mul(mask);
+        if n2 > 1e100 {
+            // Rarely: keep the unnormalized iterates far from overflow.
+            y /= n2.sqrt();
+        }
         let settled = (lambda - l).abs() <= SETTLED * l.abs();
         lambda = l;
         if settled {
             break;
         }
     }
+    *x = y.normalize();
     MinEigen {
         lambda: lambda.max(0.0),
-        shifted: shifted.is_some(),
+        shifted,
         steps,
     }
 }
@@ -248,8 +304,8 @@ mod tests {
                 // The jump at tick 100, then a slow drift.
                 b + a0 * ((k - 100) as f64 * 1e-4)
             };
-            let f = Ldl6::new(&a, &Vector6::zeros()).unwrap();
-            let got = min_eigenvalue(&a, &f, &ones, &mut x);
+            let f = Factors::new(&a, &ones, &x).unwrap();
+            let got = min_eigenvalue(&f, &ones, &mut x);
             let want = a.symmetric_eigenvalues().min();
             assert!(
                 (got.lambda - want).abs() <= 1e-10 * want
@@ -275,10 +331,10 @@ mod tests {
         let mut a = Matrix6::identity() * 1e-3;
         a.fixed_view_mut::<5, 5>(0, 0).copy_from(&a5);
         let mask = Vector6::new(1.0, 1.0, 1.0, 1.0, 1.0, 0.0);
-        let f = Ldl6::new(&a, &Vector6::zeros()).unwrap();
-        let mut x = start_vector().component_mul(&mask);
+        let mut x = start_vector().component_mul(&mask).normalize();
         for _ in 0..3 {
-            let got = min_eigenvalue(&a, &f, &mask, &mut x);
+            let f = Factors::new(&a, &mask, &x).unwrap();
+            let got = min_eigenvalue(&f, &mask, &mut x);
             let want = a5.symmetric_eigenvalues().min();
             assert!(
                 want > 1e-2,

@@ -321,3 +321,65 @@ fn sigma_min_of_the_stacked_task_equals_the_svd() {
         }
     }
 }
+
+/// The damped stacked law with the null-space term (eq. 27) against the dense formula
+/// Jᵀ(JJᵀ + μ²I)⁻¹v + (I − Jᵀ(JJᵀ + μ²I)⁻¹J) z, μ² = (1 − (σ/ε)²) μ_max² with σ from an SVD,
+/// for both goals, over ticks where σ_min moves.
+#[test]
+fn damped_stacked_law_equals_the_dense_formula() {
+    let (a, g, c0) = jacobians();
+    let q = VecN::from_vec(vec![0.1, -0.2, 0.3, 0.0, 0.2, -0.1, 0.05]);
+    let p = &a * &q + c0;
+    let k_o = 3.0;
+    for goal in [
+        OrientationGoal::Full { r_0: None },
+        OrientationGoal::Axis {
+            tool_axis: Vec3::new(0.0, 0.0, 1.0),
+            along: SfAxis {
+                index: 2,
+                sign: 1.0,
+            },
+        },
+    ] {
+        let rows = if matches!(goal, OrientationGoal::Full { .. }) { 3 } else { 2 };
+        let mut st = stage_with(OrientationTask { goal, k_o }, true);
+        let (eps, mu_max) = (0.8, 0.3);
+        st.law.damping = Some(frenet_control::Damping {
+            sigma_threshold: eps,
+            mu_max,
+        });
+        for k in 0..10 {
+            let frame = helix_frame(0.3 + 0.01 * k as f64);
+            let r = exp(Vec3::new(0.2, 0.1, -0.3) * (1.0 + 0.05 * k as f64));
+            let a_k = &a * (1.0 - 0.08 * k as f64);
+            st.update(&input(&frame, &p, &a_k, &r, &g, q.as_slice()));
+            let m = 3 + rows;
+            let mut j = nalgebra::DMatrix::zeros(m, N);
+            j.rows_mut(0, 3).copy_from(&st.coords.l);
+            j.rows_mut(3, rows).copy_from(&st.orient.l_o.rows(0, rows));
+            let sigma = j.singular_values().min();
+            assert!(sigma < eps, "the test needs damping on: σ = {sigma}");
+            let mu2 = (1.0 - (sigma / eps).powi(2)) * mu_max * mu_max;
+            let e_d = st.coords.d;
+            let v_p = -st.law.k_k.component_mul(&e_d) - st.coords.f;
+            let v_o = -k_o * st.orient.e - st.orient.f_o;
+            let mut v = nalgebra::DVector::zeros(m);
+            v.rows_mut(0, 3).copy_from(&v_p);
+            v.rows_mut(3, rows).copy_from(&v_o.rows(0, rows));
+            let ns = st.law.null_space.as_ref().unwrap();
+            let z = -ns.gain * (&q - &ns.q_posture);
+            let a_inv = (&j * j.transpose() + nalgebra::DMatrix::identity(m, m) * mu2)
+                .try_inverse()
+                .unwrap();
+            let j_pinv = j.transpose() * a_inv;
+            let want = &j_pinv * v + (nalgebra::DMatrix::identity(N, N) - &j_pinv * &j) * z;
+            assert!(
+                (&st.q_dot_ref - &want).norm() <= 1e-9 * want.norm(),
+                "{rows} rows, tick {k}: {} vs {}",
+                st.q_dot_ref,
+                want
+            );
+            assert!((st.report.mu2 - mu2).abs() <= 1e-9 * mu2, "{} vs {mu2}", st.report.mu2);
+        }
+    }
+}

@@ -341,7 +341,11 @@ fn damped_stacked_law_equals_the_dense_formula() {
             },
         },
     ] {
-        let rows = if matches!(goal, OrientationGoal::Full { .. }) { 3 } else { 2 };
+        let rows = if matches!(goal, OrientationGoal::Full { .. }) {
+            3
+        } else {
+            2
+        };
         let mut st = stage_with(OrientationTask { goal, k_o }, true);
         let (eps, mu_max) = (0.8, 0.3);
         st.law.damping = Some(frenet_control::Damping {
@@ -379,7 +383,11 @@ fn damped_stacked_law_equals_the_dense_formula() {
                 st.q_dot_ref,
                 want
             );
-            assert!((st.report.mu2 - mu2).abs() <= 1e-9 * mu2, "{} vs {mu2}", st.report.mu2);
+            assert!(
+                (st.report.mu2 - mu2).abs() <= 1e-9 * mu2,
+                "{} vs {mu2}",
+                st.report.mu2
+            );
         }
     }
 }

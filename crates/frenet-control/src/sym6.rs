@@ -214,8 +214,8 @@ pub fn min_eigenvalue(f: &Factors, mask: &Vector6<f64>, x: &mut Vector6<f64>) ->
         }
         let l = sigma + y.dot(&z) / n2;
         y = z.component_mul(mask);
-        if n2 > 1e100 {
-            // Rarely: keep the unnormalized iterates far from overflow.
+        if !(1e-100..=1e100).contains(&n2) {
+            // Rarely: keep the unnormalized iterates far from overflow and underflow.
             y /= n2.sqrt();
         }
         let settled = (lambda - l).abs() <= SETTLED * l.abs();

@@ -68,7 +68,8 @@ impl Ldl6 {
     /// matrix is not positive definite: a symmetric matrix is so exactly when every pivot of
     /// its LDLᵀ is > 0 (NaN refused too).
     #[inline]
-    #[allow(unused_assignments)] // the last pivot's D is not read again
+    // The last pivot's D is not read again; pivots 0 and 5 have empty loops.
+    #[allow(unused_assignments, clippy::reversed_empty_ranges)]
     pub fn new(a: &Matrix6<f64>, shift: &Vector6<f64>) -> Option<Self> {
         let (mut l, mut d, mut d_inv, mut ok) = ([0.0; 15], [0.0; 6], [0.0; 6], true);
         pivot!(a, shift[0], l, d, d_inv, ok, 0);
@@ -84,7 +85,8 @@ impl Ldl6 {
     /// six divisions are independent, so the CPU overlaps them. Each as [`Ldl6::new`] would
     /// give it (the same operations).
     #[inline]
-    #[allow(unused_assignments)] // the last pivot's D is not read again
+    // The last pivot's D is not read again; pivots 0 and 5 have empty loops.
+    #[allow(unused_assignments, clippy::reversed_empty_ranges)]
     pub fn pair(a: &Matrix6<f64>, shift: &Vector6<f64>) -> (Option<Self>, Option<Self>) {
         let (mut l, mut d, mut d_inv, mut ok) = ([0.0; 15], [0.0; 6], [0.0; 6], true);
         let (mut ls, mut ds, mut d_invs, mut oks) = ([0.0; 15], [0.0; 6], [0.0; 6], true);

@@ -38,7 +38,7 @@ EOF
 [ "${CALLGRIND:-1}" = 0 ] && exit 0
 for b in "${BINS[@]}"; do
   for s in paper-helix paper-helix-orientation; do
-    valgrind --tool=callgrind --callgrind-out-file="$SCRATCH/cg.out" \
+    valgrind --tool=callgrind --callgrind-out-file="$SCRATCH/cg.out" --compress-strings=no \
       --toggle-collect='*ClosedLoop::control_with*' \
       "$b" run "scenarios/$s.toml" --duration 1 --no-plots -q --out "$SCRATCH/o" --force >/dev/null 2>&1
     total=$(callgrind_annotate "$SCRATCH/cg.out" 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",", "", $1); print $1; exit}')

@@ -217,6 +217,15 @@ impl OrientationCoords {
     }
 }
 
+/// Column k of the lower triangle of Σ c cᵀ, packed from `off`: g[off + i − k] += c_i c_k, i ≥ k.
+macro_rules! gram_column {
+    ($g:ident, $c:ident, $k:literal, $off:literal) => {
+        for i in $k..6 {
+            $g[$off + i - $k] += $c[i] * $c[$k];
+        }
+    };
+}
+
 /// Column j of the stacked task Jacobian J = [L; L_o] (6 entries; the last is 0 for the axis goal).
 #[inline(always)]
 fn column(pc: &PathCoords, oc: &OrientationCoords, j: usize) -> Vector6<f64> {
@@ -244,13 +253,25 @@ pub fn stacked_q_dot_ref_into(
 ) -> KinematicReport {
     let n = pc.l.ncols();
     let e_d = pc.d - d_d;
-    // A = J Jᵀ = Σ c_j c_jᵀ, both triangles (the product A x needs them; 2-wide vectors make
-    // the upper one nearly free, and c_i c_k = c_k c_i keeps A exactly symmetric).
-    let mut a = Matrix6::zeros();
+    // A = J Jᵀ = Σ c_j c_jᵀ: the 21 entries of the lower triangle accumulated in registers,
+    // mirrored once (the product A x needs both triangles).
+    let mut g = [0.0; 21];
     for j in 0..n {
         let c = column(pc, oc, j);
-        for k in 0..6 {
-            a.column_mut(k).axpy(c[k], &c, 1.0);
+        gram_column!(g, c, 0, 0);
+        gram_column!(g, c, 1, 6);
+        gram_column!(g, c, 2, 11);
+        gram_column!(g, c, 3, 15);
+        gram_column!(g, c, 4, 18);
+        gram_column!(g, c, 5, 20);
+    }
+    let mut a = Matrix6::zeros();
+    let mut t = 0;
+    for k in 0..6 {
+        for i in k..6 {
+            a[(i, k)] = g[t];
+            a[(k, i)] = g[t];
+            t += 1;
         }
     }
     let mut mask = Vector6::repeat(1.0);

@@ -147,8 +147,10 @@ pub struct MinEigen {
     /// The Rayleigh quotient of the last iterate: an upper bound of λ_min (up to rounding,
     /// ≈ ε‖A‖), ≥ 0.
     pub lambda: f64,
-    /// Whether the shifted factor existed (else the iteration ran on A's own factor).
+    /// Whether the first shift σ₀ was below λ_min (else a fallback shift, or A itself).
     pub shifted: bool,
+    /// The shift the iteration ran with (0: on A's own factor).
+    pub sigma: f64,
     /// Inverse-iteration steps taken.
     pub steps: usize,
 }
@@ -158,24 +160,48 @@ pub struct MinEigen {
 pub struct Factors {
     /// The factor of A (the solves of the law use it too).
     pub a: Ldl6,
-    /// The factor of A − σ₀I, if that matrix is positive definite and σ₀ > 0.
+    /// The factor of A − σI the iteration runs on, if one of the shifts gave a positive
+    /// definite matrix with σ > 0.
     shifted: Option<Ldl6>,
-    sigma_0: f64,
+    /// That σ.
+    sigma: f64,
+    /// Whether it is the first shift, σ₀ = (1 − 1e-4)·ρ₀.
+    first: bool,
     rho_0: f64,
 }
 
+/// The shifts below ρ₀ tried, as (1 − m)·ρ₀, when σ₀ is not below λ_min.
+const FALLBACK_MARGINS: [f64; 3] = [1e-2, 1e-1, 0.5];
+
 impl Factors {
     /// ρ₀ = xᵀAx (x unit, zero where `mask` is), σ₀ = (1 − 1e-4)·ρ₀, and the factors of A and
-    /// of A − σ₀I in lockstep ([`Ldl6::pair`]). `None` when A is not positive definite.
+    /// of A − σ₀I in lockstep ([`Ldl6::pair`]). When A − σ₀I has no factor (λ_min < σ₀: a jump,
+    /// or λ_min and λ₂ crossing, where the warm start follows the wrong branch), the shifts
+    /// (1 − m)·ρ₀ for m = 1e-2, 1e-1, 0.5 in turn, the first that is below λ_min kept: a shift
+    /// close below λ_min separates it from a near λ₂ (rate (λ_min − σ)/(λ₂ − σ)), where the
+    /// unshifted iteration (rate λ_min/λ₂) would not move. `None` when A is not positive
+    /// definite.
     #[inline]
     pub fn new(a: &Matrix6<f64>, mask: &Vector6<f64>, x: &Vector6<f64>) -> Option<Self> {
         let rho_0 = x.dot(&(a * x));
         let sigma_0 = (1.0 - SHIFT_MARGIN) * rho_0;
-        let (a_factor, shifted) = Ldl6::pair(a, &(mask * sigma_0));
+        let (a_factor, mut shifted) = Ldl6::pair(a, &(mask * sigma_0));
+        let first = shifted.is_some();
+        let mut sigma = sigma_0;
+        if !first {
+            for m in FALLBACK_MARGINS {
+                sigma = (1.0 - m) * rho_0;
+                shifted = Ldl6::new(a, &(mask * sigma));
+                if shifted.is_some() {
+                    break;
+                }
+            }
+        }
         Some(Factors {
             a: a_factor?,
-            shifted: shifted.filter(|_| sigma_0 > 0.0),
-            sigma_0,
+            shifted: shifted.filter(|_| sigma > 0.0),
+            sigma,
+            first,
             rho_0,
         })
     }
@@ -187,7 +213,8 @@ impl Factors {
 /// that matrix is positive definite — its factor exists exactly when σ₀ < λ_min — so each step
 /// shrinks the eigenvector error by (λ_min − σ₀)/(λ₂ − σ₀) ≤ 1e-4·ρ₀/(λ₂ − λ_min) (≤ 2e-3 on
 /// the paper helix, where λ₂/λ_min ≥ 1.057) and two steps settle; otherwise (the first tick, a
-/// sudden change of A) on A's own factor, at the rate λ_min/λ₂. Stops when successive
+/// sudden change of A, a crossing of λ_min and λ₂) on a shift further below
+/// ([`Factors::new`]), or on A's own factor, at the rate λ_min/λ₂. Stops when successive
 /// Rayleigh quotients agree to 1e-12 relative, or after 32 steps. The iterates are not
 /// normalized inside the loop (no square root on the chain): for y = (A − σI)⁻¹x, the
 /// Rayleigh quotient of y is σ + xᵀy/yᵀy (no product with A). `mask` zeroes the padded
@@ -195,10 +222,10 @@ impl Factors {
 /// shifted). Leaves the unit eigenvector estimate in `x`.
 pub fn min_eigenvalue(f: &Factors, mask: &Vector6<f64>, x: &mut Vector6<f64>) -> MinEigen {
     let (factor, sigma) = match &f.shifted {
-        Some(s) => (s, f.sigma_0),
+        Some(s) => (s, f.sigma),
         None => (&f.a, 0.0),
     };
-    let shifted = f.shifted.is_some();
+    let shifted = f.shifted.is_some() && f.first;
     let mut y = *x;
     let mut lambda = f.rho_0;
     let mut steps = 0;
@@ -211,6 +238,7 @@ pub fn min_eigenvalue(f: &Factors, mask: &Vector6<f64>, x: &mut Vector6<f64>) ->
             return MinEigen {
                 lambda: 0.0,
                 shifted,
+                sigma,
                 steps,
             };
         }
@@ -230,6 +258,7 @@ pub fn min_eigenvalue(f: &Factors, mask: &Vector6<f64>, x: &mut Vector6<f64>) ->
     MinEigen {
         lambda: lambda.max(0.0),
         shifted,
+        sigma,
         steps,
     }
 }

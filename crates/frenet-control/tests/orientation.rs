@@ -391,3 +391,47 @@ fn damped_stacked_law_equals_the_dense_formula() {
         }
     }
 }
+
+/// σ_min over a run of 3000 ticks (1 ms) in which J changes smoothly — the position Jacobian
+/// breathes by ±40 %, the tool turns, the frame moves along the helix; for the axis goal λ_min
+/// and λ₂ cross near tick 615, where the warm start follows the wrong branch and the fallback
+/// shifts take over — against an SVD at every tick, for both goals: 1e-12 relative (measured:
+/// 2.4e-14 full, 1.3e-13 axis; main's iteration: 1.5e-10, 2.2e-5).
+#[test]
+fn sigma_min_over_a_run_equals_the_svd_at_every_tick() {
+    let (a, g, c0) = jacobians();
+    let q = VecN::zeros(N);
+    let p = &a * &q + c0;
+    let a2 = Mat3xN::from_fn(N, |i, j| ((i * N + j) as f64 * 0.7).sin() * 0.2);
+    for goal in [
+        OrientationGoal::Full { r_0: None },
+        OrientationGoal::Axis {
+            tool_axis: Vec3::new(0.0, 0.0, 1.0),
+            along: SfAxis {
+                index: 1,
+                sign: -1.0,
+            },
+        },
+    ] {
+        let rows = if matches!(goal, OrientationGoal::Full { .. }) {
+            3
+        } else {
+            2
+        };
+        let mut st = stage_with(OrientationTask { goal, k_o: 1.0 }, false);
+        let mut worst: f64 = 0.0;
+        for k in 0..3000 {
+            let t = k as f64 * 1e-3;
+            let frame = helix_frame(0.3 + S_DOT * t);
+            let r = exp(Vec3::new(0.2, 0.1, -0.3) + Vec3::new(0.3, -0.2, 0.1) * t);
+            let a_k = &a * (1.0 + 0.4 * (2.0 * t).sin()) + &a2 * t;
+            st.update(&input(&frame, &p, &a_k, &r, &g, q.as_slice()));
+            let mut j = nalgebra::DMatrix::zeros(3 + rows, N);
+            j.rows_mut(0, 3).copy_from(&st.coords.l);
+            j.rows_mut(3, rows).copy_from(&st.orient.l_o.rows(0, rows));
+            let svd = j.singular_values().min();
+            worst = worst.max((st.report.sigma_min - svd).abs() / svd);
+        }
+        assert!(worst < 1e-12, "{rows} rows: worst relative error {worst:e}");
+    }
+}

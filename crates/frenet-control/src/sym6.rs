@@ -185,18 +185,13 @@ impl Factors {
     pub fn new(a: &Matrix6<f64>, mask: &Vector6<f64>, x: &Vector6<f64>) -> Option<Self> {
         let rho_0 = x.dot(&(a * x));
         let sigma_0 = (1.0 - SHIFT_MARGIN) * rho_0;
-        let (a_factor, mut shifted) = Ldl6::pair(a, &(mask * sigma_0));
+        let (a_factor, shifted) = Ldl6::pair(a, &(mask * sigma_0));
         let first = shifted.is_some();
-        let mut sigma = sigma_0;
-        if !first {
-            for m in FALLBACK_MARGINS {
-                sigma = (1.0 - m) * rho_0;
-                shifted = Ldl6::new(a, &(mask * sigma));
-                if shifted.is_some() {
-                    break;
-                }
-            }
-        }
+        let (shifted, sigma) = if first {
+            (shifted, sigma_0)
+        } else {
+            fallback_shift(a, mask, rho_0)
+        };
         Some(Factors {
             a: a_factor?,
             shifted: shifted.filter(|_| sigma > 0.0),
@@ -205,6 +200,21 @@ impl Factors {
             rho_0,
         })
     }
+}
+
+/// The first of the shifts (1 − m)·ρ₀, m in [`FALLBACK_MARGINS`], below λ_min, and its factor
+/// (`None` and the last shift if none is). Out of line: rare, and kept off the hot path.
+#[cold]
+#[inline(never)]
+fn fallback_shift(a: &Matrix6<f64>, mask: &Vector6<f64>, rho_0: f64) -> (Option<Ldl6>, f64) {
+    let mut sigma = rho_0;
+    for m in FALLBACK_MARGINS {
+        sigma = (1.0 - m) * rho_0;
+        if let Some(f) = Ldl6::new(a, &(mask * sigma)) {
+            return (Some(f), sigma);
+        }
+    }
+    (None, sigma)
 }
 
 /// λ_min(A) by inverse iteration from `x` (unit, the last tick's eigenvector: A changes little

@@ -178,17 +178,26 @@ fn refusals() {
     assert!(format!("{:#}", r.unwrap_err()).contains("loopback"));
 }
 
-/// A fault across the process boundary: `frenet arm-sim --stall-at 0.2 --stall-for 0.5` sends
-/// no state for 0.5 s from 0.2 s after the hello; `frenet live --set guards.stale_periods=30`
-/// trips `stale-state` 30 ticks into the stall, its log has one row per tick up to the trip (and its two closing lines), every command logged is within
-/// the torque and rate limits of its live.json, and the arm ends in its hold.
-#[test]
-fn an_arm_sim_stall_trips_stale_state_over_udp() {
-    let dir = tmp("stall");
+/// One second of `frenet live` over UDP against `frenet arm-sim --stall-at 0.2 --stall-for
+/// STALL_FOR` (no state packets for that long from 0.2 s after the hello), with the `--set`
+/// overrides `sets` and the loop's own missed-deadline guards relaxed (a stall of this shared
+/// machine's loop is not what these tests test). The run must end in a guard stop (exit 3).
+/// Returns the scratch dir, the live output dir, what arm-sim printed and live.json.
+fn live_through_a_stall(
+    name: &str,
+    stall_for: &str,
+    sets: &[&str],
+) -> (
+    std::path::PathBuf,
+    std::path::PathBuf,
+    String,
+    serde_json::Value,
+) {
+    let dir = tmp(name);
     let out = dir.join("live");
     let sc = scenario_file();
-    let (arm, url) = spawn_arm_sim(&["--idle", "1", "--stall-at", "0.2", "--stall-for", "0.5"]);
-    let (r, text) = frenet(&[
+    let (arm, url) = spawn_arm_sim(&["--idle", "1", "--stall-at", "0.2", "--stall-for", stall_for]);
+    let mut args = vec![
         "live",
         &sc,
         "--robot",
@@ -200,19 +209,31 @@ fn an_arm_sim_stall_trips_stale_state_over_udp() {
         "--torque-rate",
         "1e6",
         "--set",
-        "guards.stale_periods=30",
-        // A stall of this shared machine's loop is not what is tested here.
-        "--set",
         "guards.missed_in_row=1000",
         "--set",
         "guards.missed_in_window=1000",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    ];
+    for set in sets {
+        args.extend(["--set", set]);
+    }
+    let out_arg = out.to_str().unwrap().to_string();
+    args.extend(["--out", &out_arg]);
+    let (r, text) = frenet(&args);
     let arm_out = arm_sim_output(arm);
     assert!(matches!(r, Ok(3)), "{r:?} {text}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("live.json")).unwrap()).unwrap();
+    (dir, out, arm_out, json)
+}
+
+/// A fault across the process boundary: `frenet arm-sim --stall-at 0.2 --stall-for 0.5` sends
+/// no state for 0.5 s from 0.2 s after the hello; `frenet live --set guards.stale_periods=30`
+/// trips `stale-state` 30 ticks into the stall, its log has one row per tick up to the trip (and its two closing lines), every command logged is within
+/// the torque and rate limits of its live.json, and the arm ends in its hold.
+#[test]
+fn an_arm_sim_stall_trips_stale_state_over_udp() {
+    let (dir, out, arm_out, json) =
+        live_through_a_stall("stall", "0.5", &["guards.stale_periods=30"]);
     assert_eq!(json["stop"]["reason"], "stale-state", "{json}");
     assert_eq!(check_stop_in_log(&out, &json), "stale-state");
     // The scenario's [guards] limit, set with --set, is the one the loop enforced.
@@ -306,37 +327,11 @@ fn check_rows_and_limits(dir: &std::path::Path, json: &serde_json::Value, trip_t
 /// through the stop.
 #[test]
 fn lost_packets_trip_sequence_gap_over_udp() {
-    let dir = tmp("gap");
-    let out = dir.join("live");
-    let sc = scenario_file();
-    let (arm, url) = spawn_arm_sim(&["--idle", "1", "--stall-at", "0.2", "--stall-for", "0.05"]);
-    let (r, text) = frenet(&[
-        "live",
-        &sc,
-        "--robot",
-        &url,
-        "--duration",
-        "1",
-        "--realtime",
-        "off",
-        "--torque-rate",
-        "1e6",
-        "--set",
-        "guards.stale_periods=200",
-        // A stall of this shared machine's loop is not what is tested here.
-        "--set",
-        "guards.missed_in_row=1000",
-        "--set",
-        "guards.missed_in_window=1000",
-        "--set",
-        "guards.stop_timeout=0.5",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let arm_out = arm_sim_output(arm);
-    assert!(matches!(r, Ok(3)), "{r:?} {text}");
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("live.json")).unwrap()).unwrap();
+    let (dir, out, arm_out, json) = live_through_a_stall(
+        "gap",
+        "0.05",
+        &["guards.stale_periods=200", "guards.stop_timeout=0.5"],
+    );
     assert_eq!(json["stop"]["reason"], "sequence-gap", "{json}");
     assert_eq!(check_stop_in_log(&out, &json), "sequence-gap");
     assert_eq!(json["guards"]["max_seq_gap"], 10, "{json}");

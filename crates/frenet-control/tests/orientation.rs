@@ -279,27 +279,31 @@ fn axis_error_decays_at_k_o_for_b_and_minus_n() {
     }
 }
 
+/// The two goals these tests run with and the rows of their task: the full orientation (3) and
+/// the tool's z axis along B (2).
+fn both_goals() -> [(OrientationGoal, usize); 2] {
+    [
+        (OrientationGoal::Full { r_0: None }, 3),
+        (
+            OrientationGoal::Axis {
+                tool_axis: Vec3::new(0.0, 0.0, 1.0),
+                along: SfAxis {
+                    index: 2,
+                    sign: 1.0,
+                },
+            },
+            2,
+        ),
+    ]
+}
+
 /// σ_min of the stacked J = [L; L_o] (inverse iteration on the Cholesky factor) against an SVD.
 #[test]
 fn sigma_min_of_the_stacked_task_equals_the_svd() {
     let (a, g, c0) = jacobians();
     let q = VecN::zeros(N);
     let p = &a * &q + c0;
-    for goal in [
-        OrientationGoal::Full { r_0: None },
-        OrientationGoal::Axis {
-            tool_axis: Vec3::new(0.0, 0.0, 1.0),
-            along: SfAxis {
-                index: 2,
-                sign: 1.0,
-            },
-        },
-    ] {
-        let rows = if matches!(goal, OrientationGoal::Full { .. }) {
-            3
-        } else {
-            2
-        };
+    for (goal, rows) in both_goals() {
         let mut st = stage_with(OrientationTask { goal, k_o: 1.0 }, false);
         // Successive ticks (the iteration starts from the last tick's λ_min and eigenvector),
         // with a sudden drop of the position Jacobian at tick 10 (λ_min falls below the
@@ -331,21 +335,7 @@ fn damped_stacked_law_equals_the_dense_formula() {
     let q = VecN::from_vec(vec![0.1, -0.2, 0.3, 0.0, 0.2, -0.1, 0.05]);
     let p = &a * &q + c0;
     let k_o = 3.0;
-    for goal in [
-        OrientationGoal::Full { r_0: None },
-        OrientationGoal::Axis {
-            tool_axis: Vec3::new(0.0, 0.0, 1.0),
-            along: SfAxis {
-                index: 2,
-                sign: 1.0,
-            },
-        },
-    ] {
-        let rows = if matches!(goal, OrientationGoal::Full { .. }) {
-            3
-        } else {
-            2
-        };
+    for (goal, rows) in both_goals() {
         let mut st = stage_with(OrientationTask { goal, k_o }, true);
         let (eps, mu_max) = (0.8, 0.3);
         st.law.damping = Some(frenet_control::Damping {

@@ -70,31 +70,34 @@ fn arm_sim_output(mut arm: std::process::Child) -> String {
     out
 }
 
+/// `frenet live` flags of the tests that are not about this shared machine's timing: 1 s, no
+/// real-time scheduling, the torque-rate guard raised, and the missed-deadline guards relaxed
+/// so that a stall of the loop does not end the run.
+const ONE_SECOND_THROUGH_STALLS: &[&str] = &[
+    "--duration",
+    "1",
+    "--realtime",
+    "off",
+    "--torque-rate",
+    "1e6",
+    "--set",
+    "guards.missed_in_row=1000",
+    "--set",
+    "guards.missed_in_window=1000",
+];
+
 #[test]
 fn a_live_log_replayed_at_its_tick_times_gives_its_path_error() {
     let dir = tmp("replay");
     let out = dir.join("live");
     let sc = scenario_file();
-    let (r, text) = frenet(&[
-        "live",
-        &sc,
-        "--robot",
-        "sim",
-        "--duration",
-        "1",
-        "--realtime",
-        "off",
-        "--torque-rate",
-        "1e6",
-        // The replay holds for any tick times, a stall's long steps included: let the law run
-        // through the stalls of this shared machine (the UDP test keeps the default guards).
-        "--set",
-        "guards.missed_in_row=1000",
-        "--set",
-        "guards.missed_in_window=1000",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    // The replay holds for any tick times, a stall's long steps included: let the law run
+    // through the stalls of this shared machine (the UDP test keeps the default guards).
+    let out_arg = out.to_str().unwrap().to_string();
+    let mut args = vec!["live", &sc, "--robot", "sim"];
+    args.extend_from_slice(ONE_SECOND_THROUGH_STALLS);
+    args.extend(["--out", &out_arg]);
+    let (r, text) = frenet(&args);
     assert!(matches!(r, Ok(0 | 3)), "{r:?} {text}");
     let log = Table::read_csv(&out.join("log.csv")).unwrap();
     let stopping = log.col("stopping");
@@ -197,22 +200,8 @@ fn live_through_a_stall(
     let out = dir.join("live");
     let sc = scenario_file();
     let (arm, url) = spawn_arm_sim(&["--idle", "1", "--stall-at", "0.2", "--stall-for", stall_for]);
-    let mut args = vec![
-        "live",
-        &sc,
-        "--robot",
-        &url,
-        "--duration",
-        "1",
-        "--realtime",
-        "off",
-        "--torque-rate",
-        "1e6",
-        "--set",
-        "guards.missed_in_row=1000",
-        "--set",
-        "guards.missed_in_window=1000",
-    ];
+    let mut args = vec!["live", &sc, "--robot", &url];
+    args.extend_from_slice(ONE_SECOND_THROUGH_STALLS);
     for set in sets {
         args.extend(["--set", set]);
     }

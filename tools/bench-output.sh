@@ -60,7 +60,11 @@ for line in sys.stdin:
     if m:
         cost.setdefault(m.group(2), int(m.group(1).replace(",", "")))
 run = cost.get("frenet_cli::cmd::run::run", 0)
-sim = cost.get("frenet_sim::run::<impl frenet_sim::simulation::Simulation>::run", 0)
+# Simulation::run, or run_streaming (the CSV written by its own thread as the run goes on),
+# whichever holds the run loop once inlined.
+sim = max((v for k, v in cost.items()
+           if re.fullmatch(r"frenet_sim::run::<impl frenet_sim::simulation::Simulation>::run(_into|_streaming)?", k)),
+          default=0)
 write = cost.get("frenet_cli::cmd::run::write_results", 0)
 # Figures drawn on rayon workers are not below write_results: output is every instruction
 # but those of the run before write_results (scenario, path, simulation) and the start-up.

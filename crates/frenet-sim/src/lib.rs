@@ -2,6 +2,7 @@
 //! closed loop as an ODE, stiff-aware integrators, terminations, metrics.
 
 pub mod closed_loop;
+pub mod csv_stream;
 pub mod driven;
 pub mod effects;
 pub mod integrators;
@@ -24,7 +25,7 @@ pub mod values;
 pub use closed_loop::{ClosedLoop, Plant};
 pub use driven::DrivenController;
 pub use overrides::Override;
-pub use run::{RunResult, RunStats, simulate};
+pub use run::{RunResult, RunStats, simulate, simulate_streaming};
 pub use scenario::{Scenario, ScenarioError};
 pub use simulation::{BuildError, RunSettings, Simulation, SimulationBuilder};
 pub use termination::{Termination, TerminationKind};

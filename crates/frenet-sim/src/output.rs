@@ -69,7 +69,7 @@ pub fn write_timeseries_csv_in_parts(
     let (streamed, texts) = rayon::join(&mut stream, || {
         rest.par_iter()
             .map(|part| {
-                let mut text = Vec::with_capacity(part.len() * 20);
+                let mut text = Vec::with_capacity(part.len() * TEXT_PER_VALUE);
                 format_rows(&mut text, part, width);
                 text
             })
@@ -80,8 +80,36 @@ pub fn write_timeseries_csv_in_parts(
     w.flush()
 }
 
+/// Bytes reserved per value: the paper case averages 20.4 (a full 17-digit value with its
+/// sign and comma is 23), and a buffer that has to grow copies itself and faults in twice
+/// the pages.
+const TEXT_PER_VALUE: usize = 24;
+
+/// The CSV text of whole rows (`width` values each), cut into one part per rayon worker when
+/// called from outside the pool (one part within it), formatted in parallel, in order.
+pub(crate) fn format_rows_in_parts(rows: &[f64], width: usize) -> Vec<Vec<u8>> {
+    use rayon::prelude::*;
+    const MIN_PART_ROWS: usize = 2048;
+    let width = width.max(1);
+    let n = rows.len() / width;
+    let parts = if rayon::current_thread_index().is_none() {
+        rayon::current_num_threads().clamp(1, (n / MIN_PART_ROWS).max(1))
+    } else {
+        1
+    };
+    let part_rows = n.div_ceil(parts).max(1);
+    rows[..n * width]
+        .par_chunks(part_rows * width)
+        .map(|part| {
+            let mut text = Vec::with_capacity(part.len() * TEXT_PER_VALUE);
+            format_rows(&mut text, part, width);
+            text
+        })
+        .collect()
+}
+
 /// Appends the CSV text of whole rows (`width` values each) to `out`.
-fn format_rows(out: &mut Vec<u8>, rows: &[f64], width: usize) {
+pub(crate) fn format_rows(out: &mut Vec<u8>, rows: &[f64], width: usize) {
     let mut text = zmij::Buffer::new();
     for row in rows.chunks_exact(width) {
         for (j, &v) in row.iter().enumerate() {

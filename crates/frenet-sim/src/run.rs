@@ -8,6 +8,7 @@ use serde::Serialize;
 use frenet_control::math::{Mat3, Vec3};
 
 use crate::closed_loop::ClosedLoop;
+use crate::csv_stream::CsvStream;
 use crate::integrators::radau5::Radau5Stats;
 use crate::metrics::Metrics;
 use crate::recorder::Recorder;
@@ -44,12 +45,42 @@ pub fn simulate(scenario: &Scenario, record: bool, progress: &mut dyn FnMut(f64)
     scenario.simulation().run(record, progress)
 }
 
+/// [`simulate`] with the time series recorded and written into `csv` as the run goes on
+/// (complete it with [`CsvStream::finish`]).
+pub fn simulate_streaming(
+    scenario: &Scenario,
+    csv: &mut CsvStream,
+    progress: &mut dyn FnMut(f64),
+) -> RunResult {
+    scenario.simulation().run_streaming(csv, progress)
+}
+
 impl Simulation {
     /// Runs from t = 0 to the duration or the first termination. `record` keeps the time series;
     /// `progress` is called with the simulated time now and then. Metrics are taken at every
     /// step (radau5: at every output sample). Never fails: how the run ended is in
     /// `termination`.
     pub fn run(&mut self, record: bool, progress: &mut dyn FnMut(f64)) -> RunResult {
+        self.run_into(record, None, progress)
+    }
+
+    /// [`Simulation::run`] with the time series recorded and handed to `csv` as the run goes
+    /// on, for a writer thread to format and write while the run goes on (complete the file
+    /// with [`CsvStream::finish`]).
+    pub fn run_streaming(
+        &mut self,
+        csv: &mut CsvStream,
+        progress: &mut dyn FnMut(f64),
+    ) -> RunResult {
+        self.run_into(true, Some(csv), progress)
+    }
+
+    fn run_into(
+        &mut self,
+        record: bool,
+        csv: Option<&mut CsvStream>,
+        progress: &mut dyn FnMut(f64),
+    ) -> RunResult {
         self.restart();
         let s = self.settings;
         let n = self.cl.layout.n;
@@ -96,7 +127,11 @@ impl Simulation {
                 (r_ref != self.cl.r_rel0).then(|| self.cl.rel_angle_reference(&r_ref))
             },
             axis_goal,
+            csv,
         };
+        if let Some(csv) = &mut run.csv {
+            csv.begin(run.recorder.names(), run.recorder.width);
+        }
         let start = Instant::now();
         let termination = match self.period() {
             Some(period) => self.run_fixed(&mut run, period, n_samples, progress),
@@ -127,7 +162,7 @@ impl Simulation {
     /// Fixed steps (or control periods) of `period`: evaluate, book-keep, check, advance.
     fn run_fixed(
         &mut self,
-        run: &mut Runner,
+        run: &mut Runner<'_>,
         period: f64,
         n_samples: usize,
         progress: &mut dyn FnMut(f64),
@@ -170,7 +205,7 @@ impl Simulation {
     /// `every` seconds.
     fn run_radau5(
         &mut self,
-        run: &mut Runner,
+        run: &mut Runner<'_>,
         n_samples: usize,
         progress: &mut dyn FnMut(f64),
     ) -> Termination {
@@ -222,7 +257,7 @@ impl Simulation {
     }
 }
 
-struct Runner {
+struct Runner<'a> {
     limits: crate::scenario::Limits,
     recorder: Recorder,
     metrics: Metrics,
@@ -238,9 +273,11 @@ struct Runner {
     c_rel0: Mat3,
     c_ref: Option<Mat3>,
     axis_goal: Option<(Vec3, Vec3)>,
+    /// Where the recorded rows go as the run goes on, if anywhere.
+    csv: Option<&'a mut CsvStream>,
 }
 
-impl Runner {
+impl Runner<'_> {
     /// The metrics of the evaluation `cl.out` at (t, x), held for `dt`, and the saturated time.
     fn account(&mut self, t: f64, dt: f64, x: &[f64], cl: &ClosedLoop) {
         let l = cl.layout;
@@ -281,6 +318,9 @@ impl Runner {
     fn sample(&mut self, t: f64, x: &[f64], cl: &ClosedLoop) {
         self.samples += 1;
         self.recorder.record(t, x, cl);
+        if let Some(csv) = &mut self.csv {
+            csv.offer(&self.recorder.data);
+        }
     }
 
     /// The fast path of [`Runner::check_state`]: one branch-free pass per part of the state

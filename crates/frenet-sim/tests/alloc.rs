@@ -192,3 +192,33 @@ fn the_orientation_task_steps_without_allocating_for_every_law_that_takes_it() {
         }
     }
 }
+
+#[test]
+fn a_run_writing_its_csv_as_it_goes_allocates_the_same_for_any_length() {
+    // What a run allocates is set up before its first step: a run 4× longer, recording every
+    // sample and handing blocks of rows to the CSV thread, allocates exactly as often.
+    let dir = std::env::temp_dir().join(format!("frenet-alloc-csv-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let count = |duration: f64| {
+        let set =
+            frenet_sim::Override::parse(&format!("simulation.duration={duration:?}")).unwrap();
+        let s = Scenario::paper_with(&[set]).unwrap();
+        let mut sim = s.simulation();
+        let mut csv = frenet_sim::csv_stream::CsvStream::create(&dir.join("t.csv")).unwrap();
+        let mut result = None;
+        let n = allocations_in(|| result = Some(sim.run_streaming(&mut csv, &mut |_| {})));
+        let rows = result.as_ref().unwrap().recorder.rows();
+        assert!(
+            csv.rows_streamed() >= 256,
+            "{} rows streamed",
+            csv.rows_streamed()
+        );
+        csv.finish(&result.unwrap().recorder).unwrap();
+        (n, rows)
+    };
+    let (short, short_rows) = count(1.0);
+    let (long, long_rows) = count(4.0);
+    assert_eq!((short_rows, long_rows), (1001, 4001));
+    assert_eq!(short, long, "allocations: {short} in 1 s, {long} in 4 s");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

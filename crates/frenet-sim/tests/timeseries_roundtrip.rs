@@ -185,3 +185,76 @@ fn a_parquet_file_of_other_columns_is_refused_by_name() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A scratch directory of its own, removed by the caller.
+fn scratch(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("frenet-ts-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn a_csv_written_during_the_run_is_the_one_written_after_it() {
+    use frenet_sim::csv_stream::CsvStream;
+    let dir = scratch("stream");
+    // 2001 rows (blocks handed over, a partial block left), 101 rows (fewer than a block), and
+    // a run that ends early (a stop in the middle of a block).
+    let cases = [
+        ("2s", "duration = 2.0", None),
+        ("short", "duration = 0.1", None),
+        (
+            "early",
+            "duration = 2.0",
+            Some((
+                "step = 0.001",
+                "step = 0.001\n[simulation.limits]\nmax_q_dot = 0.3",
+            )),
+        ),
+    ];
+    for (tag, duration, stop) in cases {
+        let mut edits = vec![("duration = 30.0", duration)];
+        edits.extend(stop);
+        let s = common::scenario(&edits);
+        let path = dir.join(format!("{tag}.csv"));
+        let mut csv = CsvStream::create(&path).unwrap();
+        let r = frenet_sim::simulate_streaming(&s, &mut csv, &mut |_| {});
+        // The first block goes to a free buffer: handed over whenever there is one.
+        if r.recorder.rows() >= 256 {
+            assert!(csv.rows_streamed() >= 256, "{tag}: {}", csv.rows_streamed());
+        }
+        assert_eq!(csv.finish(&r.recorder).unwrap(), path);
+        if stop.is_some() {
+            assert!(!r.termination.is_completed(), "{tag}: {}", r.termination);
+        }
+        let mut after = Vec::new();
+        write_timeseries_csv(&mut after, &r.recorder).unwrap();
+        let streamed = std::fs::read(&path).unwrap();
+        assert!(streamed == after, "{tag}: the streamed file differs");
+        let (_, values) = parse(std::str::from_utf8(&streamed).unwrap());
+        assert_bits_equal(&values, &r.recorder.data);
+    }
+    // A stream no run fed is written whole by `finish`.
+    let s = common::scenario(&[("duration = 30.0", "duration = 0.5")]);
+    let r = simulate(&s, true, &mut |_| {});
+    let path = dir.join("unfed.csv");
+    CsvStream::create(&path)
+        .unwrap()
+        .finish(&r.recorder)
+        .unwrap();
+    let mut after = Vec::new();
+    write_timeseries_csv(&mut after, &r.recorder).unwrap();
+    assert!(std::fs::read(&path).unwrap() == after);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_csv_stream_that_cannot_create_its_file_names_it() {
+    let dir = scratch("stream-bad");
+    let path = dir.join("missing").join("timeseries.csv");
+    let e = frenet_sim::csv_stream::CsvStream::create(&path)
+        .err()
+        .expect("a file in a missing directory");
+    assert!(e.to_string().contains("missing/timeseries.csv"), "{e}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use frenet_report::LineStyle;
-use frenet_sim::output::{Summary, write_timeseries};
-use frenet_sim::{Override, RunResult, Scenario, simulate};
+use frenet_sim::csv_stream::CsvStream;
+use frenet_sim::output::{Summary, TimeseriesFormat, write_timeseries};
+use frenet_sim::{Override, RunResult, Scenario, simulate, simulate_streaming};
 
 use crate::figures::{self, RunSeries};
 use crate::outdir::StagedDir;
@@ -99,12 +100,23 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         );
         bar
     });
-    let result = simulate(&scenario, true, &mut |t| {
+    let mut progress = |t: f64| {
         if let Some(b) = &bar {
             b.set_position((t * 1000.0).round() as u64);
             b.set_message(format!("t = {t:.2} s / {} s", scenario.duration()));
         }
-    });
+    };
+    // A CSV is written while the run goes on, by a thread on the other core (issue 17).
+    let mut csv = match scenario.output_format() {
+        TimeseriesFormat::Csv => Some(CsvStream::create(
+            &staged.path().join(TimeseriesFormat::Csv.file_name()),
+        )?),
+        TimeseriesFormat::Parquet => None,
+    };
+    let result = match &mut csv {
+        Some(csv) => simulate_streaming(&scenario, csv, &mut progress),
+        None => simulate(&scenario, true, &mut progress),
+    };
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -114,6 +126,7 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         &scenario,
         &result,
         !args.no_plots && scenario.plots(),
+        csv,
     )?;
     if args.view {
         let run = crate::cmd::view::load_run(staged.path())?;
@@ -139,6 +152,8 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
 }
 
 /// Writes the time series (timeseries.csv or .parquet), summary.json and the figures into `dir`.
+/// `csv`: the timeseries.csv the run has been writing, to be completed (else it is written
+/// here, in the scenario's format).
 // Its own symbol, for tools/bench-output.sh's split of the instructions under callgrind.
 #[inline(never)]
 pub fn write_results(
@@ -146,18 +161,22 @@ pub fn write_results(
     scenario: &Scenario,
     result: &RunResult,
     plots: bool,
+    csv: Option<CsvStream>,
 ) -> anyhow::Result<()> {
+    let series = || match csv {
+        Some(csv) => csv.finish(&result.recorder),
+        None => write_timeseries(dir, &result.recorder, scenario.output_format()),
+    };
     if !plots {
         // From outside rayon's pool the CSV is formatted on every worker.
-        write_timeseries(dir, &result.recorder, scenario.output_format())?;
+        series()?;
         return write_summary_and_figures(dir, scenario, result, plots);
     }
     // The time series and the figures are independent: written side by side on rayon's
     // workers, the CSV streamed on one while the figures are drawn on the others.
-    let (series, rest) = rayon::join(
-        || write_timeseries(dir, &result.recorder, scenario.output_format()),
-        || write_summary_and_figures(dir, scenario, result, plots),
-    );
+    let (series, rest) = rayon::join(series, || {
+        write_summary_and_figures(dir, scenario, result, plots)
+    });
     series?;
     rest
 }

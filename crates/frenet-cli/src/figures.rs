@@ -5,7 +5,7 @@ use std::path::Path;
 use crate::joint_groups::JointAxes;
 use crate::table::Table;
 use frenet_report::{
-    Band, Figure, LineStyle, Marker, Panel, Path3d, Path3dSeries, PlotError, Series,
+    Band, Figure, FigureFormats, LineStyle, Marker, Panel, Path3d, Path3dSeries, PlotError, Series,
 };
 
 /// One named run for overlay figures (a single run for `frenet run`).
@@ -91,6 +91,7 @@ pub fn write_all(
     bound: &dyn Fn(usize) -> f64,
     lambda: f64,
     zoom_from: f64,
+    formats: FigureFormats,
 ) -> Result<Vec<String>, PlotError> {
     // Every figure is built first, then all are drawn in parallel (rayon).
     let mut jobs: Vec<(String, Job)> = Vec::new();
@@ -478,8 +479,8 @@ pub fn write_all(
     use rayon::prelude::*;
     jobs.par_iter()
         .map(|(stem, job)| match job {
-            Job::Figure(f) => f.write(dir, stem),
-            Job::Path(p) => p.write(dir, stem),
+            Job::Figure(f) => f.write(dir, stem, formats),
+            Job::Path(p) => p.write(dir, stem, formats),
         })
         .collect::<Result<Vec<()>, PlotError>>()?;
     Ok(jobs.into_iter().map(|(stem, _)| stem).collect())
@@ -564,6 +565,20 @@ fn ms(v: f64) -> String {
 enum Job {
     Figure(Figure),
     Path(Path3d),
+}
+
+/// The formats named by a `--figures` flag (`svg`, `png`, comma-separated), refused by name.
+pub fn formats_of_flag(names: &[String]) -> anyhow::Result<FigureFormats> {
+    for n in names {
+        if n != "svg" && n != "png" {
+            anyhow::bail!(
+                "--figures: expected svg and/or png (comma-separated), found \"{}\"",
+                n.escape_debug()
+            );
+        }
+    }
+    FigureFormats::from_names(names.iter().map(String::as_str))
+        .ok_or_else(|| anyhow::anyhow!("--figures: expected svg and/or png (comma-separated)"))
 }
 
 #[cfg(test)]

@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use frenet_report::{Heatmap, Histogram, Scatter, ScatterGroup};
+use frenet_report::{FigureFormats, Heatmap, Histogram, Scatter, ScatterGroup};
 use frenet_sweep::Plan;
 use frenet_sweep::plan::AxisKind;
 use frenet_sweep::row::Cell;
@@ -130,14 +130,18 @@ pub fn write(
                     a.log,
                     log_y,
                 );
-                save(format!("{m}-vs-{}", a.field), &|d, s| fig.write(d, s))?;
+                save(format!("{m}-vs-{}", a.field), &|d, s| {
+                    fig.write(d, s, FigureFormats::BOTH)
+                })?;
             }
         }
         if grid.len() == 2 {
             let (ay, ax) = (grid[0], grid[1]);
             if let (Some(cx), Some(cy)) = (column(table, &ax.field), column(table, &ay.field)) {
                 let fig = heatmap(m, ax, ay, cx, cy, &y, log_y);
-                save(format!("{m}-heatmap"), &|d, s| fig.write(d, s))?;
+                save(format!("{m}-heatmap"), &|d, s| {
+                    fig.write(d, s, FigureFormats::BOTH)
+                })?;
             }
         }
         for a in &random {
@@ -153,7 +157,9 @@ pub fn write(
                     a.log,
                     log_y,
                 );
-                save(format!("{m}-vs-{}", a.field), &|d, s| fig.write(d, s))?;
+                save(format!("{m}-vs-{}", a.field), &|d, s| {
+                    fig.write(d, s, FigureFormats::BOTH)
+                })?;
             }
         }
         if repeats > 1 {
@@ -163,7 +169,9 @@ pub fn write(
                 values: y.iter().flatten().copied().collect(),
                 bins: 20,
             };
-            save(format!("{m}-histogram"), &|d, s| fig.write(d, s))?;
+            save(format!("{m}-histogram"), &|d, s| {
+                fig.write(d, s, FigureFormats::BOTH)
+            })?;
         }
     }
     // Two metrics against each other, the non-dominated runs marked.
@@ -206,7 +214,9 @@ pub fn write(
             marked_label: format!("non-dominated ({})", front.len()),
             marked: front,
         };
-        save("pareto".into(), &|d, s| fig.write(d, s))?;
+        save("pareto".into(), &|d, s| {
+            fig.write(d, s, FigureFormats::BOTH)
+        })?;
     }
     Ok(written)
 }

@@ -137,6 +137,8 @@ fn a_2ms_log_against_a_1ms_run_is_resampled_and_compared_with_figures() {
         s(&out),
         "--labels".into(),
         "experiment,simulation".into(),
+        "--figures".into(),
+        "svg,png".into(),
     ])
     .unwrap();
     assert_eq!(code, 0);
@@ -608,8 +610,9 @@ fn a_label_count_other_than_the_input_count_is_refused() {
     // Without λ-tracking there is no K nor ‖E‖: the gain figure is left out, not drawn empty.
     let out = dir.join("cmp");
     frenet(&["compare".into(), s(&b), s(&b), "--out".into(), s(&out)]).unwrap();
-    assert!(out.join("e_d.png").is_file());
-    assert!(!out.join("gain.png").exists());
+    assert!(out.join("e_d.svg").is_file());
+    assert!(!out.join("e_d.png").exists(), "SVG only by default");
+    assert!(!out.join("gain.svg").exists());
     let json = read_json(&out.join("compare.json"));
     // Equal labels are told apart.
     assert_ne!(json["a"]["label"], json["b"]["label"]);
@@ -674,7 +677,7 @@ fn a_logs_row_is_computed_from_its_samples_and_matches_the_run_it_came_from() {
         .collect();
     assert_eq!(cells.len(), 9, "{cells:?}");
     assert_eq!(&cells[6..], ["—", "—", "log"], "{line}");
-    assert!(out.join("u_large.png").is_file());
+    assert!(out.join("u_large.svg").is_file());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -112,7 +112,7 @@ fn summary_keys_and_figure_count_are_what_the_docs_say() {
     }
     assert!(block.contains("\"source\""), "scenario.source");
 
-    // The figures: 11 (22 files) for a run of more than 1 s on a 7-joint arm.
+    // The figures: 14 (SVG only by default) for a run of more than 1 s on a 7-joint arm.
     let pngs = std::fs::read_dir(&out)
         .unwrap()
         .filter(|e| {
@@ -133,9 +133,9 @@ fn summary_keys_and_figure_count_are_what_the_docs_say() {
                 .is_some_and(|x| x == "svg")
         })
         .count();
-    assert_eq!((pngs, svgs), (14, 14));
+    assert_eq!((pngs, svgs), (0, 14), "SVG only by default");
     assert!(
-        docs.contains("gives all 14 (28 files)"),
+        docs.contains("gives all 14 (14 files by default,\n28 with both)"),
         "docs/outputs.md's count"
     );
     let readme = repo_file("README.md");

@@ -54,7 +54,7 @@ fn applied_torque_is_drawn_only_where_it_differs_from_the_commanded() {
     let clamped = svg("clamped");
     assert_eq!(clamped.matches("applied (limited)").count(), 1);
     assert!(!clamped.contains("(not drawn)"));
-    for f in ["q_large.png", "q_small.png", "progress.png"] {
+    for f in ["q_large.svg", "q_small.svg", "progress.svg"] {
         assert!(dir.join("ideal").join(f).is_file(), "{f}");
     }
     std::fs::remove_dir_all(&dir).unwrap();

@@ -50,16 +50,16 @@ fn run_writes_every_output_and_refuses_to_overwrite() {
         "u_small",
         "gain",
     ] {
-        for ext in ["png", "svg"] {
-            let f = out.join(format!("{stem}.{ext}"));
-            assert!(
-                std::fs::metadata(&f)
-                    .map(|m| m.len() > 1000)
-                    .unwrap_or(false),
-                "{}",
-                f.display()
-            );
-        }
+        let f = out.join(format!("{stem}.svg"));
+        assert!(
+            std::fs::metadata(&f)
+                .map(|m| m.len() > 1000)
+                .unwrap_or(false),
+            "{}",
+            f.display()
+        );
+        // SVG only by default (`[output] figures`).
+        assert!(!out.join(format!("{stem}.png")).exists(), "{stem}.png");
     }
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let header = csv.lines().next().unwrap();
@@ -120,7 +120,7 @@ fn run_writes_every_output_and_refuses_to_overwrite() {
         1 + 501
     );
     assert!(
-        !out.join("e_d.png").exists(),
+        !out.join("e_d.svg").exists(),
         "--force replaces the whole directory"
     );
     std::fs::remove_dir_all(&dir).unwrap();
@@ -143,6 +143,73 @@ fn refused_forced_run(target: &str) -> String {
 
 /// `--force` replaces an earlier result only: a directory holding anything else, a file, or a
 /// path without a name of its own is refused before the run and keeps everything it held.
+#[test]
+fn figures_are_written_as_the_files_asked_for() {
+    let dir = scratch("formats");
+    let files = |out: &std::path::Path, ext: &str| {
+        std::fs::read_dir(out)
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .path()
+                    .extension()
+                    .is_some_and(|x| x == ext)
+            })
+            .count()
+    };
+    for (flag, svg, png) in [("png", false, true), ("svg,png", true, true)] {
+        let out = dir.join(flag.replace(',', "-"));
+        let out_s = out.display().to_string();
+        let (r, _) = frenet(&[
+            "run",
+            "--out",
+            &out_s,
+            "--duration",
+            "0.5",
+            "-q",
+            "--figures",
+            flag,
+        ]);
+        assert_eq!(r.unwrap(), 0);
+        assert_eq!(files(&out, "svg") > 0, svg, "{flag}");
+        assert_eq!(files(&out, "png") > 0, png, "{flag}");
+        // The flag is an override of the scenario, kept in summary.json.
+        let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+        let summary: serde_json::Value = serde_json::from_str(&summary).unwrap();
+        let list: Vec<&str> = flag.split(',').collect();
+        assert_eq!(
+            summary["scenario"]["figures"],
+            serde_json::json!(list),
+            "{flag}"
+        );
+    }
+    let out = dir.join("bad");
+    let out_s = out.display().to_string();
+    for (flag, expected) in [
+        (
+            "jpg",
+            "--figures: expected svg and/or png (comma-separated), found \"jpg\"",
+        ),
+        ("svg,svg", "output.figures[1]: \"svg\" is listed twice"),
+    ] {
+        let (r, _) = frenet(&[
+            "run",
+            "--out",
+            &out_s,
+            "--duration",
+            "0.5",
+            "-q",
+            "--figures",
+            flag,
+        ]);
+        let msg = format!("{:#}", r.unwrap_err());
+        assert!(msg.contains(expected), "{flag}: {msg}");
+        assert!(!out.exists(), "{flag}: nothing written");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 #[test]
 fn force_never_deletes_what_is_not_a_result() {
     let dir = scratch("force");

@@ -8,6 +8,7 @@ use plotters::prelude::*;
 
 use crate::PlotError;
 use crate::envelope::{Column, columns_of};
+use crate::figure_files::FigureFormats;
 use crate::font::{FAMILY, ensure_registered};
 use crate::ticks::{MAX_TICKS, tick_label};
 
@@ -136,14 +137,15 @@ impl Figure {
         (1000, 60 + 260 * self.panels.len() as u32)
     }
 
-    /// Writes `<stem>.png` and `<stem>.svg` into `dir`. Each dense series is reduced to its
+    /// Writes `<stem>.svg` and/or `<stem>.png` into `dir`. Each dense series is reduced to its
     /// pixel columns once ([`Envelopes`]), for both drawings.
-    pub fn write(&self, dir: &Path, stem: &str) -> Result<(), PlotError> {
+    pub fn write(&self, dir: &Path, stem: &str, formats: FigureFormats) -> Result<(), PlotError> {
         let envelopes = Envelopes::new(self);
-        crate::write_both::write_both(
+        crate::figure_files::write_figure_files(
             dir,
             stem,
             self.size(),
+            formats,
             &|a| self.draw(a, &envelopes, false).map(|_| ()),
             &|a| self.draw(a, &envelopes, true).map(|_| ()),
         )

@@ -9,6 +9,7 @@ use plotters::prelude::*;
 
 use crate::PlotError;
 use crate::figure::{LineStyle, PALETTE, finite_range, legend_segments};
+use crate::figure_files::{FigureFormats, write_figure_files};
 use crate::font::FAMILY;
 use crate::ticks::tick_label;
 
@@ -42,9 +43,12 @@ impl Path3d {
         (MAIN_WIDTH + inset, 800)
     }
 
-    /// Writes `<stem>.png` and `<stem>.svg` into `dir`.
-    pub fn write(&self, dir: &Path, stem: &str) -> Result<(), PlotError> {
-        crate::write_both::write_both(dir, stem, self.size(), &|a| self.draw(a), &|a| self.draw(a))
+    /// Writes `<stem>.svg` and/or `<stem>.png` into `dir`.
+    pub fn write(&self, dir: &Path, stem: &str, formats: FigureFormats) -> Result<(), PlotError> {
+        let size = self.size();
+        write_figure_files(dir, stem, size, formats, &|a| self.draw(a), &|a| {
+            self.draw(a)
+        })
     }
 
     /// Draws the figure on any plotters backend (both files are this drawing).

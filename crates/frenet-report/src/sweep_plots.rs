@@ -9,8 +9,8 @@ use plotters::prelude::*;
 
 use crate::PlotError;
 use crate::figure::{PALETTE, finite_range};
+use crate::figure_files::{FigureFormats, write_figure_files};
 use crate::font::FAMILY;
-use crate::write_both::write_both;
 
 /// Points of one group (e.g. one value of a second parameter).
 #[derive(Clone, Debug)]
@@ -102,8 +102,10 @@ pub fn significant(x: f64) -> String {
 }
 
 impl Scatter {
-    pub fn write(&self, dir: &Path, stem: &str) -> Result<(), PlotError> {
-        write_both(dir, stem, (1000, 700), &|a| self.draw(a), &|a| self.draw(a))
+    pub fn write(&self, dir: &Path, stem: &str, formats: FigureFormats) -> Result<(), PlotError> {
+        write_figure_files(dir, stem, (1000, 700), formats, &|a| self.draw(a), &|a| {
+            self.draw(a)
+        })
     }
 
     /// Draws the figure on any plotters backend (both files are this drawing).
@@ -203,8 +205,10 @@ fn ramp(t: f64) -> RGBColor {
 }
 
 impl Heatmap {
-    pub fn write(&self, dir: &Path, stem: &str) -> Result<(), PlotError> {
-        write_both(dir, stem, (1000, 720), &|a| self.draw(a), &|a| self.draw(a))
+    pub fn write(&self, dir: &Path, stem: &str, formats: FigureFormats) -> Result<(), PlotError> {
+        write_figure_files(dir, stem, (1000, 720), formats, &|a| self.draw(a), &|a| {
+            self.draw(a)
+        })
     }
 
     /// Draws the figure on any plotters backend (both files are this drawing).
@@ -313,8 +317,10 @@ impl Heatmap {
 }
 
 impl Histogram {
-    pub fn write(&self, dir: &Path, stem: &str) -> Result<(), PlotError> {
-        write_both(dir, stem, (1000, 600), &|a| self.draw(a), &|a| self.draw(a))
+    pub fn write(&self, dir: &Path, stem: &str, formats: FigureFormats) -> Result<(), PlotError> {
+        write_figure_files(dir, stem, (1000, 600), formats, &|a| self.draw(a), &|a| {
+            self.draw(a)
+        })
     }
 
     /// Draws the figure on any plotters backend (both files are this drawing).

@@ -41,7 +41,8 @@ fn every_axis_name_is_beside_its_own_ticks() {
     };
     let dir = std::env::temp_dir().join(format!("frenet-path3d-axes-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    fig.write(&dir, "p").unwrap();
+    fig.write(&dir, "p", frenet_report::FigureFormats::SVG)
+        .unwrap();
     let svg = std::fs::read_to_string(dir.join("p.svg")).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
     let all = texts(&svg);

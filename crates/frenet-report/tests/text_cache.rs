@@ -55,11 +55,57 @@ fn cached_text_draws_the_pixels_of_plotters_own() {
     let dir = std::env::temp_dir().join(format!("frenet-text-cache-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for pass in 0..2 {
-        f.write(&dir, "fig").unwrap();
+        let png = frenet_report::FigureFormats {
+            svg: false,
+            png: true,
+        };
+        f.write(&dir, "fig", png).unwrap();
         let cached = decode(&dir.join("fig.png"));
         assert_eq!(cached.len(), plain.len());
         let differing = cached.iter().zip(&plain).filter(|(a, b)| a != b).count();
         assert_eq!(differing, 0, "pass {pass}: {differing} bytes differ");
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_figure_is_written_as_the_files_asked_for_and_no_others() {
+    use frenet_report::FigureFormats;
+    let f = figure();
+    let dir = std::env::temp_dir().join(format!("frenet-formats-{}", std::process::id()));
+    for (formats, files) in [
+        (FigureFormats::SVG, vec!["fig.svg"]),
+        (
+            FigureFormats {
+                svg: false,
+                png: true,
+            },
+            vec!["fig.png"],
+        ),
+        (FigureFormats::BOTH, vec!["fig.png", "fig.svg"]),
+    ] {
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        f.write(&dir, "fig", formats).unwrap();
+        let mut found: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().into_string().unwrap())
+            .collect();
+        found.sort();
+        assert_eq!(found, files, "{formats:?}");
+        for name in &found {
+            assert!(
+                std::fs::metadata(dir.join(name)).unwrap().len() > 1000,
+                "{name}"
+            );
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(
+        FigureFormats::from_names(["png", "svg"]),
+        Some(FigureFormats::BOTH)
+    );
+    assert_eq!(FigureFormats::from_names(["svg"]), Some(FigureFormats::SVG));
+    assert_eq!(FigureFormats::from_names([]), None);
+    assert_eq!(FigureFormats::from_names(["jpg"]), None);
 }

@@ -519,6 +519,9 @@ pub struct OutputSection {
     pub plots: Option<bool>,
     /// File format of the time series: "csv" (default) or "parquet".
     pub format: Option<String>,
+    /// The files each figure is written as: a non-empty list of "svg" and "png" (default
+    /// ["svg"]).
+    pub figures: Option<Vec<String>>,
 }
 
 /// An error in a scenario: the file, the field and what was expected.
@@ -607,6 +610,8 @@ pub struct Scenario {
     pub(crate) limits: Limits,
     pub(crate) every: f64,
     pub(crate) plots: bool,
+    /// `[output] figures`: "svg" and/or "png", each once, in the file's order.
+    pub(crate) figures: Vec<String>,
     /// `[output] format`: timeseries.csv or timeseries.parquet.
     pub(crate) output_format: crate::output::TimeseriesFormat,
     /// The plant, as resolved.
@@ -870,6 +875,11 @@ impl Scenario {
         self.plots
     }
     /// `[output] format`: timeseries.csv or timeseries.parquet.
+    /// `[output] figures`: the files each figure is written as ("svg", "png").
+    pub fn figures(&self) -> &[String] {
+        &self.figures
+    }
+
     pub fn output_format(&self) -> crate::output::TimeseriesFormat {
         self.output_format
     }
@@ -1831,6 +1841,36 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
             )
         })?,
     };
+    let figures = match &raw.output.figures {
+        None => vec!["svg".to_string()],
+        Some(list) => {
+            if list.is_empty() {
+                return Err(f(
+                    "output.figures",
+                    "expected a non-empty list of \"svg\" and \"png\" (no figures: `plots = false`)"
+                        .into(),
+                ));
+            }
+            for (k, name) in list.iter().enumerate() {
+                if name != "svg" && name != "png" {
+                    return Err(f(
+                        &format!("output.figures[{k}]"),
+                        format!(
+                            "expected \"svg\" or \"png\", found \"{}\"",
+                            name.escape_debug()
+                        ),
+                    ));
+                }
+                if list[..k].contains(name) {
+                    return Err(f(
+                        &format!("output.figures[{k}]"),
+                        format!("\"{name}\" is listed twice"),
+                    ));
+                }
+            }
+            list.clone()
+        }
+    };
     // [plant]
     let pl = &raw.plant;
     if pl.lock.is_some() && pl.urdf.is_none() {
@@ -2081,6 +2121,7 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         limits,
         every,
         plots: raw.output.plots.unwrap_or(true),
+        figures,
         output_format,
         plant: PlantResolved {
             robot: plant_robot,

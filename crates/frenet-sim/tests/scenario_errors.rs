@@ -120,6 +120,21 @@ fn non_positive_gains_are_refused_with_their_index() {
         &refuse(&[("every = 0.001", "every = 0.001\nformat = \"hdf5\"")]),
         &["output.format", "\"csv\" or \"parquet\"", "\"hdf5\""],
     );
+    for (list, names) in [
+        (
+            "[]",
+            &["output.figures", "non-empty list", "plots = false"][..],
+        ),
+        (
+            "[\"svg\", \"pdf\"]",
+            &["output.figures[1]", "\"svg\" or \"png\"", "\"pdf\""],
+        ),
+        ("[\"png\", \"png\"]", &["output.figures[1]", "listed twice"]),
+        ("\"svg\"", &["output.figures"]),
+    ] {
+        let edit = format!("every = 0.001\nfigures = {list}");
+        assert_names(&refuse(&[("every = 0.001", edit.as_str())]), names);
+    }
 }
 
 #[test]

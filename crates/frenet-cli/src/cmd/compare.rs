@@ -43,6 +43,9 @@ pub struct CompareArgs {
     /// Do not write figures.
     #[arg(long)]
     pub no_plots: bool,
+    /// The files each figure is written as: `svg`, `png` or `svg,png` [default: svg].
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_name = "FORMATS", default_value = "svg")]
+    pub figures: Vec<String>,
 }
 
 /// One loaded input.
@@ -643,6 +646,8 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     if count < 2 {
         bail!("expected at least two inputs (run directories or logs), found {count}");
     }
+    // Refused before anything is read.
+    let formats = figures::formats_of_flag(&args.figures)?;
     if !args.labels.is_empty() {
         if args.labels.len() != count {
             bail!(
@@ -889,7 +894,7 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
             }
             _ => crate::joint_groups::JointAxes::unrated(n),
         };
-        figures::write_all(staged.path(), &runs, &joints, &bound, lambda, 1.0)?;
+        figures::write_all(staged.path(), &runs, &joints, &bound, lambda, 1.0, formats)?;
     }
     let final_dir = staged.commit()?;
 

@@ -4,7 +4,7 @@ use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
-use frenet_report::LineStyle;
+use frenet_report::{FigureFormats, LineStyle};
 use frenet_sim::csv_stream::CsvStream;
 use frenet_sim::output::{Summary, TimeseriesFormat, write_timeseries};
 use frenet_sim::{Override, RunResult, Scenario, simulate, simulate_streaming};
@@ -35,6 +35,10 @@ pub struct RunArgs {
     /// Do not write plots (CSV and summary only).
     #[arg(long)]
     pub no_plots: bool,
+    /// The files each figure is written as: `svg`, `png` or `svg,png`; the same as
+    /// `--set output.figures=[…]` [default: the scenario's, else svg].
+    #[arg(long, value_delimiter = ',', num_args = 1.., value_name = "FORMATS")]
+    pub figures: Vec<String>,
     /// No progress bar and no table on stdout.
     #[arg(long, short)]
     pub quiet: bool,
@@ -75,7 +79,13 @@ pub fn load_scenario(
 }
 
 pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
-    let load = || load_scenario(args.scenario.as_deref(), args.duration, &args.set);
+    let mut set = args.set.clone();
+    if !args.figures.is_empty() {
+        crate::figures::formats_of_flag(&args.figures)?;
+        let list: Vec<String> = args.figures.iter().map(|f| format!("{f:?}")).collect();
+        set.push(format!("output.figures=[{}]", list.join(",")));
+    }
+    let load = || load_scenario(args.scenario.as_deref(), args.duration, &set);
     let scenario = if args.quiet {
         load()
     } else {
@@ -208,7 +218,9 @@ fn write_summary_and_figures(
                 .then(|| (result.termination.time, result.termination.kind.as_str())),
         }];
         let joints = crate::joint_groups::JointAxes::of_model(scenario.model().joints());
-        figures::write_all(dir, &runs, &joints, &bound, lambda, 1.0)?;
+        let formats = FigureFormats::from_names(scenario.figures().iter().map(String::as_str))
+            .context("[output] figures: validated by the scenario")?;
+        figures::write_all(dir, &runs, &joints, &bound, lambda, 1.0, formats)?;
     }
     Ok(())
 }

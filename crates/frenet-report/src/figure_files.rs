@@ -1,4 +1,5 @@
-//! Writing one figure as `<stem>.png` and `<stem>.svg`: the same drawing on both backends.
+//! Writing one figure as `<stem>.svg` and/or `<stem>.png` ([`FigureFormats`]): the same drawing
+//! on both backends.
 
 use std::path::Path;
 
@@ -23,11 +24,56 @@ thread_local! {
     static SVG: std::cell::RefCell<String> = const { std::cell::RefCell::new(String::new()) };
 }
 
-/// Draws with `draw` into `dir/<stem>.png` and with `draw_svg` into `dir/<stem>.svg`.
-pub fn write_both(
+/// Which files a figure is written as (`[output] figures`, docs/outputs.md). The SVG is the
+/// default: the same figure as vector text for a tenth of the PNG's cost to draw and encode
+/// (issue 17).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FigureFormats {
+    pub svg: bool,
+    pub png: bool,
+}
+
+impl FigureFormats {
+    pub const SVG: FigureFormats = FigureFormats {
+        svg: true,
+        png: false,
+    };
+    pub const BOTH: FigureFormats = FigureFormats {
+        svg: true,
+        png: true,
+    };
+
+    /// From format names ("svg", "png"); None for an unknown name or an empty list.
+    pub fn from_names<'a>(names: impl IntoIterator<Item = &'a str>) -> Option<FigureFormats> {
+        let mut f = FigureFormats {
+            svg: false,
+            png: false,
+        };
+        for name in names {
+            match name {
+                "svg" => f.svg = true,
+                "png" => f.png = true,
+                _ => return None,
+            }
+        }
+        (f.svg || f.png).then_some(f)
+    }
+
+    /// The file extensions written, SVG first.
+    pub fn extensions(self) -> impl Iterator<Item = &'static str> {
+        [(self.svg, "svg"), (self.png, "png")]
+            .into_iter()
+            .filter_map(|(on, ext)| on.then_some(ext))
+    }
+}
+
+/// Draws with `draw` into `dir/<stem>.png` and with `draw_svg` into `dir/<stem>.svg`, those of
+/// the two that `formats` asks for.
+pub fn write_figure_files(
     dir: &Path,
     stem: &str,
     size: (u32, u32),
+    formats: FigureFormats,
     draw: DrawPng<'_>,
     draw_svg: DrawSvg<'_>,
 ) -> Result<(), PlotError> {
@@ -38,16 +84,21 @@ pub fn write_both(
         file: file.display().to_string(),
         message: e,
     };
-    PIXELS.with_borrow_mut(|rgb| -> Result<(), PlotError> {
-        // Not cleared: every drawing starts by filling the whole area (white).
-        rgb.resize(size.0 as usize * size.1 as usize * 3, 255);
-        {
-            let root = CachedText(BitMapBackend::with_buffer(rgb, size)).into_drawing_area();
-            draw(&root).map_err(|e| err(&png, e))?;
-            root.present().map_err(|e| err(&png, e.to_string()))?;
-        }
-        encode_png(&png, size, rgb).map_err(|e| err(&png, e))
-    })?;
+    if formats.png {
+        PIXELS.with_borrow_mut(|rgb| -> Result<(), PlotError> {
+            // Not cleared: every drawing starts by filling the whole area (white).
+            rgb.resize(size.0 as usize * size.1 as usize * 3, 255);
+            {
+                let root = CachedText(BitMapBackend::with_buffer(rgb, size)).into_drawing_area();
+                draw(&root).map_err(|e| err(&png, e))?;
+                root.present().map_err(|e| err(&png, e.to_string()))?;
+            }
+            encode_png(&png, size, rgb).map_err(|e| err(&png, e))
+        })?;
+    }
+    if !formats.svg {
+        return Ok(());
+    }
     SVG.with_borrow_mut(|text| {
         let root = SvgWriter::new(text, size, Some(&svg)).into_drawing_area();
         draw_svg(&root).map_err(|e| err(&svg, e))?;

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, sync_channel};
 use std::thread::JoinHandle;
 
-use crate::output::{WriteError, format_rows, format_rows_in_parts};
+use crate::output::{RowFormat, WriteError, format_rows_in_parts};
 use crate::recorder::Recorder;
 
 /// Rows handed over at once at least (fewer wait for the next sample) ...
@@ -36,6 +36,7 @@ pub struct CsvStream {
 /// The writer thread and the run's end of its channels.
 struct Active {
     width: usize,
+    format: RowFormat,
     /// Rows handed over so far (the file holds, or will hold, rows 0..sent).
     sent: usize,
     spare: Vec<Vec<f64>>,
@@ -62,11 +63,13 @@ impl CsvStream {
 
     /// The run's columns are known: starts the writer thread with the header. A second call
     /// (a second run into the same stream) is ignored; the first run's rows are the file's.
-    pub(crate) fn begin(&mut self, names: &[String], width: usize) {
+    pub(crate) fn begin(&mut self, names: &[String]) {
         let Some(file) = self.file.take() else {
             return;
         };
-        let width = width.max(1);
+        let format = RowFormat::new(names);
+        let width = format.width;
+        let thread_format = format.clone();
         let (full, full_rx) = sync_channel::<Vec<f64>>(BUFFERS);
         let (empty_tx, empty) = sync_channel::<Vec<f64>>(BUFFERS);
         let mut header = names.join(",").into_bytes();
@@ -79,7 +82,7 @@ impl CsvStream {
                 let mut text = Vec::with_capacity(MAX_BLOCK_ROWS * width * 26);
                 for block in full_rx {
                     text.clear();
-                    format_rows(&mut text, &block, width);
+                    thread_format.format_rows(&mut text, &block);
                     out.write_all(&text)?;
                     // Never blocks: a full queue or a run that has ended does not need it.
                     let _ = empty_tx.try_send(block);
@@ -95,6 +98,7 @@ impl CsvStream {
         };
         self.active = Some(Active {
             width,
+            format,
             sent: 0,
             spare: (0..BUFFERS)
                 .map(|_| Vec::with_capacity(MAX_BLOCK_ROWS * width))
@@ -143,6 +147,7 @@ impl CsvStream {
         };
         let Active {
             width,
+            format,
             sent,
             full,
             writer,
@@ -153,7 +158,7 @@ impl CsvStream {
         let rows = rec.data.len() / width;
         let rest = &rec.data[sent.min(rows) * width..rows * width];
         // Formatted while the thread drains its queue.
-        let texts = format_rows_in_parts(rest, width);
+        let texts = format_rows_in_parts(rest, &format);
         let mut out = writer
             .join()
             .map_err(|_| err("the CSV writer thread panicked".into()))?

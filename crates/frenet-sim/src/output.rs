@@ -52,16 +52,18 @@ pub fn write_timeseries_csv_in_parts(
     let mut chunks = rec.data[..rows * width].chunks(part_rows * width);
     let first = chunks.next().unwrap_or(&[]);
     let rest: Vec<&[f64]> = chunks.collect();
+    let format = RowFormat::new(rec.names());
     let mut stream = || -> std::io::Result<()> {
-        let mut out = std::io::BufWriter::with_capacity(1 << 20, &mut *w);
-        out.write_all(&header)?;
-        let mut line = Vec::with_capacity(width * 24);
-        for row in first.chunks_exact(width) {
-            line.clear();
-            format_rows(&mut line, row, width);
-            out.write_all(&line)?;
+        w.write_all(&header)?;
+        // Blocks of rows formatted into one reused buffer, each written whole.
+        const BLOCK_ROWS: usize = 512;
+        let mut text = Vec::with_capacity(BLOCK_ROWS * width * TEXT_PER_VALUE);
+        for block in first.chunks(BLOCK_ROWS * width) {
+            text.clear();
+            format.format_rows(&mut text, block);
+            w.write_all(&text)?;
         }
-        out.flush()
+        Ok(())
     };
     if rest.is_empty() {
         return stream();
@@ -70,7 +72,7 @@ pub fn write_timeseries_csv_in_parts(
         rest.par_iter()
             .map(|part| {
                 let mut text = Vec::with_capacity(part.len() * TEXT_PER_VALUE);
-                format_rows(&mut text, part, width);
+                format.format_rows(&mut text, part);
                 text
             })
             .collect::<Vec<Vec<u8>>>()
@@ -85,12 +87,12 @@ pub fn write_timeseries_csv_in_parts(
 /// the pages.
 const TEXT_PER_VALUE: usize = 24;
 
-/// The CSV text of whole rows (`width` values each), cut into one part per rayon worker when
-/// called from outside the pool (one part within it), formatted in parallel, in order.
-pub(crate) fn format_rows_in_parts(rows: &[f64], width: usize) -> Vec<Vec<u8>> {
+/// The CSV text of whole rows, cut into one part per rayon worker when called from outside
+/// the pool (one part within it), formatted in parallel, in order.
+pub(crate) fn format_rows_in_parts(rows: &[f64], format: &RowFormat) -> Vec<Vec<u8>> {
     use rayon::prelude::*;
     const MIN_PART_ROWS: usize = 2048;
-    let width = width.max(1);
+    let width = format.width;
     let n = rows.len() / width;
     let parts = if rayon::current_thread_index().is_none() {
         rayon::current_num_threads().clamp(1, (n / MIN_PART_ROWS).max(1))
@@ -102,39 +104,89 @@ pub(crate) fn format_rows_in_parts(rows: &[f64], width: usize) -> Vec<Vec<u8>> {
         .par_chunks(part_rows * width)
         .map(|part| {
             let mut text = Vec::with_capacity(part.len() * TEXT_PER_VALUE);
-            format_rows(&mut text, part, width);
+            format.format_rows(&mut text, part);
             text
         })
         .collect()
 }
 
-/// Appends the CSV text of whole rows (`width` values each) to `out`.
-pub(crate) fn format_rows(out: &mut Vec<u8>, rows: &[f64], width: usize) {
-    let mut text = zmij::Buffer::new();
-    for row in rows.chunks_exact(width) {
-        for (j, &v) in row.iter().enumerate() {
-            if j > 0 {
-                out.push(b',');
-            }
-            push_shortest(out, &mut text, v);
+/// How rows of the recorder are written as CSV text: their width, and the columns that
+/// usually repeat an earlier one of the same row (`u_appliedN` is `uN` unless an effect of the
+/// plant changed it): when the bits are equal, the text already written for that column is
+/// copied instead of being formatted again (the bytes are the same; 7 of the paper case's 69
+/// columns).
+#[derive(Clone, Debug)]
+pub(crate) struct RowFormat {
+    pub(crate) width: usize,
+    copy_of: Vec<Option<usize>>,
+}
+
+impl RowFormat {
+    pub(crate) fn new(names: &[String]) -> Self {
+        let copy_of = names
+            .iter()
+            .enumerate()
+            .map(|(j, name)| {
+                let joint = name.strip_prefix("u_applied")?;
+                let source = format!("u{joint}");
+                names[..j].iter().position(|n| *n == source)
+            })
+            .collect();
+        RowFormat {
+            width: names.len().max(1),
+            copy_of,
         }
-        out.push(b'\n');
+    }
+
+    /// Appends the CSV text of whole rows (`width` values each) to `out`.
+    pub(crate) fn format_rows(&self, out: &mut Vec<u8>, rows: &[f64]) {
+        let width = self.width;
+        let mut text = zmij::Buffer::new();
+        // One row is assembled in a fixed buffer (a value is at most 24 bytes and its
+        // separator), then appended whole: no capacity check per value.
+        let mut line = vec![0_u8; width * (TEXT_PER_VALUE + 1)];
+        // Where each column's text starts and ends in `line`.
+        let mut spans = vec![(0_usize, 0_usize); width];
+        out.reserve(rows.len() * TEXT_PER_VALUE);
+        for row in rows.chunks_exact(width) {
+            let mut pos = 0;
+            for (j, (&v, copy_of)) in row.iter().zip(&self.copy_of).enumerate() {
+                let start = pos;
+                match *copy_of {
+                    // The source column k < j is already in `line`.
+                    Some(k) if row[k].to_bits() == v.to_bits() => {
+                        let (a, b) = spans[k];
+                        line.copy_within(a..b, pos);
+                        pos += b - a;
+                    }
+                    _ => pos = put_shortest(&mut line, pos, &mut text, v),
+                }
+                spans[j] = (start, pos);
+                line[pos] = b',';
+                pos += 1;
+            }
+            line[pos - 1] = b'\n';
+            out.extend_from_slice(&line[..pos]);
+        }
     }
 }
 
-/// Appends the shortest text that parses back to `v` (NaN and ±inf as Rust prints them: `NaN`,
-/// `inf`, `-inf`).
-fn push_shortest(out: &mut Vec<u8>, text: &mut zmij::Buffer, v: f64) {
+/// Writes the shortest text that parses back to `v` (NaN and ±inf as `NaN`, `inf`, `-inf`) into
+/// `line` at `pos`; returns the end.
+fn put_shortest(line: &mut [u8], pos: usize, text: &mut zmij::Buffer, v: f64) -> usize {
     let s = text.format(v).as_bytes();
     let s = s.strip_suffix(b".0").unwrap_or(s);
     // zmij writes a positive exponent (|v| >= 1e16) with its sign, ryu (the files before) not.
     if v.abs() >= 1e16
         && let Some(plus) = s.iter().position(|&b| b == b'+')
     {
-        out.extend_from_slice(&s[..plus]);
-        out.extend_from_slice(&s[plus + 1..]);
+        let (head, tail) = (&s[..plus], &s[plus + 1..]);
+        line[pos..pos + head.len()].copy_from_slice(head);
+        line[pos + head.len()..pos + head.len() + tail.len()].copy_from_slice(tail);
+        pos + head.len() + tail.len()
     } else {
-        out.extend_from_slice(s);
+        line[pos..pos + s.len()].copy_from_slice(s);
+        pos + s.len()
     }
 }
 

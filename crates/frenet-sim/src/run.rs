@@ -130,7 +130,7 @@ impl Simulation {
             csv,
         };
         if let Some(csv) = &mut run.csv {
-            csv.begin(run.recorder.names(), run.recorder.width);
+            csv.begin(run.recorder.names());
         }
         let start = Instant::now();
         let termination = match self.period() {

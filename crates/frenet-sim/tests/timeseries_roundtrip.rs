@@ -258,3 +258,30 @@ fn a_csv_stream_that_cannot_create_its_file_names_it() {
     assert!(e.to_string().contains("missing/timeseries.csv"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_applied_torque_equal_to_the_commanded_one_reads_back_bit_for_bit() {
+    // u_appliedN's text is copied from uN's when the bits are equal: rows where they are
+    // equal, differ, differ only in the sign of zero, or are both NaN.
+    let mut rec = Recorder::new(2, &[], false, 4, true);
+    let (u1, ua1) = (rec.index("u1").unwrap(), rec.index("u_applied1").unwrap());
+    let (u2, ua2) = (rec.index("u2").unwrap(), rec.index("u_applied2").unwrap());
+    let pairs = [
+        (0.1, 0.1, -2.5, -2.5),
+        (0.1, 0.2, 1e300, 1e300),
+        (0.0, -0.0, f64::NAN, f64::NAN),
+        (-0.0, -0.0, 7.0, -7.0),
+    ];
+    for &(a, b, c, d) in &pairs {
+        let mut row = vec![1.0 / 3.0; rec.width];
+        (row[u1], row[ua1], row[u2], row[ua2]) = (a, b, c, d);
+        rec.data.extend(row);
+    }
+    let mut csv = Vec::new();
+    write_timeseries_csv(&mut csv, &rec).unwrap();
+    let text = std::str::from_utf8(&csv).unwrap();
+    let (_, values) = parse(text);
+    assert_bits_equal(&values, &rec.data);
+    let row3: Vec<&str> = text.lines().nth(3).unwrap().split(',').collect();
+    assert_eq!((row3[u1], row3[ua1]), ("0", "-0"), "{text}");
+}

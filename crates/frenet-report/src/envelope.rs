@@ -36,26 +36,37 @@ pub fn columns_of(
         return out;
     }
     let scale = columns as f64 / (x1 - x0);
-    let mut last_y: Option<f64> = None;
+    // The column being filled (index usize::MAX: none yet) and the last sample's y (NaN: none;
+    // the samples kept are finite), in registers rather than behind `out.last_mut()`.
+    let mut cur = Column {
+        index: usize::MAX,
+        lo: 0.0,
+        hi: 0.0,
+    };
+    let mut last_y = f64::NAN;
     for (x, y) in points {
         if !((x0..=x1).contains(&x) && y.is_finite()) {
             continue;
         }
         let k = (((x - x0) * scale) as usize).min(columns - 1);
-        match out.last_mut() {
-            Some(c) if c.index == k => {
-                c.lo = c.lo.min(y);
-                c.hi = c.hi.max(y);
+        if k == cur.index {
+            cur.lo = cur.lo.min(y);
+            cur.hi = cur.hi.max(y);
+        } else {
+            if cur.index != usize::MAX {
+                out.push(cur);
             }
-            _ => {
-                let (lo, hi) = match last_y {
-                    Some(p) => (p.min(y), p.max(y)),
-                    None => (y, y),
-                };
-                out.push(Column { index: k, lo, hi });
-            }
+            // Joined to the previous column's last sample (min/max ignore the NaN of none).
+            cur = Column {
+                index: k,
+                lo: y.min(last_y),
+                hi: y.max(last_y),
+            };
         }
-        last_y = Some(y);
+        last_y = y;
+    }
+    if cur.index != usize::MAX {
+        out.push(cur);
     }
     out
 }

@@ -445,28 +445,42 @@ fn placement(
             .collect()
     };
     let unit = |x: f64, y: f64| ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
-    let hidden = |b: &Box| -> usize {
-        panel
-            .series
-            .iter()
-            .flat_map(|s| s.x.iter().zip(&s.y))
-            .map(|(&x, &y)| unit(x, y))
-            .filter(|&(u, v)| u >= b.0 && u <= b.2 && v >= b.1 && v <= b.3)
-            .count()
-    };
+    // The samples under every candidate box (the 4 legend corners, then the label boxes at
+    // the bottom and at the top), counted in one pass over the samples.
+    let (bottom, top_boxes) = (label_boxes(false), label_boxes(true));
+    let candidates: Vec<Box> = corners
+        .iter()
+        .map(|(_, b)| *b)
+        .chain(bottom.iter().copied())
+        .chain(top_boxes.iter().copied())
+        .collect();
+    let mut under = vec![0_usize; candidates.len()];
+    for s in &panel.series {
+        for (&x, &y) in s.x.iter().zip(&s.y) {
+            let (u, v) = unit(x, y);
+            for (n, b) in under.iter_mut().zip(&candidates) {
+                *n += usize::from(u >= b.0 && u <= b.2 && v >= b.1 && v <= b.3);
+            }
+        }
+    }
+    let m = markers.len();
     let overlap = |a: &Box, b: &Box| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
     let mut best: Option<(usize, SeriesLabelPosition, bool)> = None;
-    for (corner, legend) in &corners {
-        let in_legend = hidden(legend);
+    for (c, (corner, legend)) in corners.iter().enumerate() {
+        let in_legend = under[c];
         for top in [false, true] {
-            let boxes = label_boxes(top);
+            let (boxes, first) = if top {
+                (&top_boxes, 4 + m)
+            } else {
+                (&bottom, 4)
+            };
             if markers.is_empty() && top {
                 continue;
             }
             if boxes.iter().any(|b| overlap(b, legend)) {
                 continue;
             }
-            let cost = in_legend + boxes.iter().map(hidden).sum::<usize>();
+            let cost = in_legend + under[first..first + m].iter().sum::<usize>();
             if best.as_ref().is_none_or(|b| cost < b.0) {
                 best = Some((cost, corner.clone(), top));
             }

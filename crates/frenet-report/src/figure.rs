@@ -448,22 +448,26 @@ fn placement(
     // The samples under every candidate box (the 4 legend corners, then the label boxes at
     // the bottom and at the top), counted in one pass over the samples.
     let (bottom, top_boxes) = (label_boxes(false), label_boxes(true));
-    let candidates: Vec<Box> = corners
-        .iter()
-        .map(|(_, b)| *b)
-        .chain(bottom.iter().copied())
-        .chain(top_boxes.iter().copied())
-        .collect();
-    let mut under = vec![0_usize; candidates.len()];
+    let labels: Vec<Box> = bottom.iter().chain(&top_boxes).copied().collect();
+    let legends: [Box; 4] = std::array::from_fn(|c| corners[c].1);
+    let inside =
+        |b: &Box, (u, v): (f64, f64)| usize::from(u >= b.0 && u <= b.2 && v >= b.1 && v <= b.3);
+    let mut under_legend = [0_usize; 4];
+    let mut under_label = vec![0_usize; labels.len()];
     for s in &panel.series {
         for (&x, &y) in s.x.iter().zip(&s.y) {
-            let (u, v) = unit(x, y);
-            for (n, b) in under.iter_mut().zip(&candidates) {
-                *n += usize::from(u >= b.0 && u <= b.2 && v >= b.1 && v <= b.3);
+            let p = unit(x, y);
+            // Four fixed boxes: unrolled, without a branch per test.
+            for c in 0..4 {
+                under_legend[c] += inside(&legends[c], p);
+            }
+            for (n, b) in under_label.iter_mut().zip(&labels) {
+                *n += inside(b, p);
             }
         }
     }
     let m = markers.len();
+    let under: Vec<usize> = under_legend.iter().chain(&under_label).copied().collect();
     let overlap = |a: &Box, b: &Box| a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3;
     let mut best: Option<(usize, SeriesLabelPosition, bool)> = None;
     for (c, (corner, legend)) in corners.iter().enumerate() {

@@ -10,6 +10,7 @@ use crate::PlotError;
 use crate::envelope::{Column, columns_of};
 use crate::figure_files::FigureFormats;
 use crate::font::{FAMILY, ensure_registered};
+use crate::pixel_map::PixelMap;
 use crate::ticks::{MAX_TICKS, tick_label};
 
 /// How a series is drawn. The paper: experiment solid, simulation dashed, desired dotted.
@@ -308,20 +309,23 @@ impl Figure {
                 if vector {
                     // SVG: each run of adjacent bars as one polygon, their union (adjacent
                     // columns overlap through the join), instead of an element per column.
-                    let polygons: Vec<Polygon<(f64, f64)>> = bars
-                        .chunk_by(|a, b| b.0 == a.0 + 1)
-                        .map(|run| {
-                            let top = run
-                                .iter()
-                                .flat_map(|&(_, xa, _, hi)| [(xa, hi), (xa + dx, hi)]);
-                            let bottom = run
-                                .iter()
-                                .rev()
-                                .flat_map(|&(_, xa, lo, _)| [(xa + dx, lo), (xa, lo)]);
-                            Polygon::new(top.chain(bottom).collect::<Vec<_>>(), color.filled())
-                        })
-                        .collect();
-                    chart.draw_series(polygons)?
+                    // Its vertices mapped to pixels here, as plotters would map them
+                    // (pixel_map.rs), and drawn in pixel coordinates.
+                    let plot_area = chart.plotting_area();
+                    let map = PixelMap::new((x0, x1), (y0, y1), &plot_area.get_pixel_range());
+                    let pixels = plot_area.strip_coord_spec();
+                    for run in bars.chunk_by(|a, b| b.0 == a.0 + 1) {
+                        let top = run.iter().flat_map(|&(_, xa, _, hi)| {
+                            [map.point(xa, hi), map.point(xa + dx, hi)]
+                        });
+                        let bottom = run.iter().rev().flat_map(|&(_, xa, lo, _)| {
+                            [map.point(xa + dx, lo), map.point(xa, lo)]
+                        });
+                        let vertices: Vec<(i32, i32)> = top.chain(bottom).collect();
+                        pixels.draw(&Polygon::new(vertices, color.filled()))?;
+                    }
+                    // The series' entry for the legend.
+                    chart.draw_series(std::iter::empty::<Polygon<(f64, f64)>>())?
                 } else {
                     chart.draw_series(bars.into_iter().map(|(_, xa, lo, hi)| {
                         Rectangle::new([(xa, lo), (xa + dx, hi)], color.filled())

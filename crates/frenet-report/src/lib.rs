@@ -9,6 +9,7 @@ pub mod figure;
 pub mod figure_files;
 pub mod font;
 pub mod path3d;
+mod pixel_map;
 pub mod svg_writer;
 pub mod sweep_plots;
 pub mod text_cache;

@@ -10,7 +10,7 @@ use crate::PlotError;
 use crate::envelope::{Column, columns_of};
 use crate::figure_files::FigureFormats;
 use crate::font::{FAMILY, ensure_registered};
-use crate::pixel_map::PixelMap;
+use crate::pixel_map::{PixelMap, push_vertex};
 use crate::ticks::{MAX_TICKS, tick_label};
 
 /// How a series is drawn. The paper: experiment solid, simulation dashed, desired dotted.
@@ -314,15 +314,36 @@ impl Figure {
                     let plot_area = chart.plotting_area();
                     let map = PixelMap::new((x0, x1), (y0, y1), &plot_area.get_pixel_range());
                     let pixels = plot_area.strip_coord_spec();
+                    // A bar's pixel columns and rows, then the outline of each run without
+                    // the vertices that do not change it (duplicates, points on a straight
+                    // edge: a flat stretch of columns is two vertices, not two per column).
+                    let px: Vec<(i32, i32, i32, i32)> = bars
+                        .iter()
+                        .map(|&(_, xa, lo, hi)| {
+                            (
+                                map.column(xa),
+                                map.column(xa + dx),
+                                map.row(hi),
+                                map.row(lo),
+                            )
+                        })
+                        .collect();
+                    let mut vertices: Vec<(i32, i32)> = Vec::new();
+                    let mut start = 0;
                     for run in bars.chunk_by(|a, b| b.0 == a.0 + 1) {
-                        let top = run.iter().flat_map(|&(_, xa, _, hi)| {
-                            [map.point(xa, hi), map.point(xa + dx, hi)]
-                        });
-                        let bottom = run.iter().rev().flat_map(|&(_, xa, lo, _)| {
-                            [map.point(xa + dx, lo), map.point(xa, lo)]
-                        });
-                        let vertices: Vec<(i32, i32)> = top.chain(bottom).collect();
-                        pixels.draw(&Polygon::new(vertices, color.filled()))?;
+                        let cols = &px[start..start + run.len()];
+                        start += run.len();
+                        vertices.clear();
+                        for &(l, r, top, _) in cols {
+                            push_vertex(&mut vertices, (l, top));
+                            push_vertex(&mut vertices, (r, top));
+                        }
+                        for &(l, r, _, bottom) in cols.iter().rev() {
+                            push_vertex(&mut vertices, (r, bottom));
+                            push_vertex(&mut vertices, (l, bottom));
+                        }
+                        pixels
+                            .draw(&Polygon::new(std::mem::take(&mut vertices), color.filled()))?;
                     }
                     // The series' entry for the legend.
                     chart.draw_series(std::iter::empty::<Polygon<(f64, f64)>>())?

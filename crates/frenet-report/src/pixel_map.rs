@@ -93,14 +93,42 @@ impl PixelMap {
     }
 
     /// The pixel of (x, y), relative to the plot's top-left corner (for a drawing area in
-    /// pixel coordinates, `strip_coord_spec`), clamped to the plot as plotters clamps.
+    /// pixel coordinates, `strip_coord_spec`), clamped to the plot as plotters clamps (the
+    /// tests' reference: the figures map columns and rows separately).
+    #[cfg(test)]
     pub(crate) fn point(&self, x: f64, y: f64) -> (i32, i32) {
-        let (x0, y0, x1, y1) = self.rect;
-        (
-            self.x.map(x).min(x1).max(x0) - x0,
-            self.y.map(y).min(y1).max(y0) - y0,
-        )
+        (self.column(x), self.row(y))
     }
+
+    /// The pixel column of x, as in [`PixelMap::point`].
+    pub(crate) fn column(&self, x: f64) -> i32 {
+        let (x0, _, x1, _) = self.rect;
+        self.x.map(x).min(x1).max(x0) - x0
+    }
+
+    /// The pixel row of y, as in [`PixelMap::point`].
+    pub(crate) fn row(&self, y: f64) -> i32 {
+        let (_, y0, _, y1) = self.rect;
+        self.y.map(y).min(y1).max(y0) - y0
+    }
+}
+
+/// Appends `p` to the closed polygon `out`, dropping what does not change its outline: a
+/// vertex equal to the last one, and the last one when it lies on the straight segment from
+/// the one before it to `p` (pixel columns of equal height give runs of both).
+pub(crate) fn push_vertex(out: &mut Vec<(i32, i32)>, p: (i32, i32)) {
+    if out.last() == Some(&p) {
+        return;
+    }
+    if let [.., a, b] = out[..] {
+        let (ux, uy) = (i64::from(b.0 - a.0), i64::from(b.1 - a.1));
+        let (vx, vy) = (i64::from(p.0 - b.0), i64::from(p.1 - b.1));
+        // Collinear, and b between a and p (not a spike back along the line).
+        if ux * vy == uy * vx && ux * vx + uy * vy > 0 {
+            out.pop();
+        }
+    }
+    out.push(p);
 }
 
 #[cfg(test)]
@@ -154,6 +182,76 @@ mod tests {
                     py.min(pixels.1.end).max(y0) - y0,
                 );
                 assert_eq!(map.point(x, y), clamped, "({x}, {y}) over {xr:?} × {yr:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn dropped_vertices_leave_the_outline_as_it_was() {
+        // A run of pixel columns as the envelope draws them: flat stretches, steps, a spike
+        // back along a line, duplicates. Every point of the full outline lies on the reduced
+        // one, every kept vertex is one of the full outline's, and each row of pixels is
+        // crossed the same way (the filled area, by even-odd crossings at pixel centres).
+        let full: Vec<(i32, i32)> = vec![
+            (0, 5),
+            (1, 5),
+            (1, 5),
+            (2, 5),
+            (2, 5),
+            (3, 5),
+            (3, 2),
+            (4, 2),
+            (4, 2),
+            (5, 2),
+            (5, 9),
+            (6, 9),
+            (6, 9),
+            (7, 9),
+            (7, 4),
+            (7, 8),
+            (8, 8),
+            (8, 12),
+            (0, 12),
+        ];
+        let mut reduced = Vec::new();
+        full.iter().for_each(|&p| push_vertex(&mut reduced, p));
+        assert!(reduced.len() < full.len() - 5, "{reduced:?}");
+        assert!(reduced.iter().all(|p| full.contains(p)));
+        let on_segment = |p: (i32, i32), a: (i32, i32), b: (i32, i32)| {
+            let cross = (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0);
+            cross == 0
+                && p.0 >= a.0.min(b.0)
+                && p.0 <= a.0.max(b.0)
+                && p.1 >= a.1.min(b.1)
+                && p.1 <= a.1.max(b.1)
+        };
+        let edges = |poly: &[(i32, i32)]| -> Vec<((i32, i32), (i32, i32))> {
+            (0..poly.len())
+                .map(|i| (poly[i], poly[(i + 1) % poly.len()]))
+                .collect()
+        };
+        for p in &full {
+            assert!(
+                edges(&reduced).iter().any(|&(a, b)| on_segment(*p, a, b)),
+                "{p:?}"
+            );
+        }
+        let inside = |poly: &[(i32, i32)], (x, y): (f64, f64)| {
+            edges(poly)
+                .iter()
+                .filter(|&&(a, b)| {
+                    let (ay, by) = (f64::from(a.1), f64::from(b.1));
+                    (ay > y) != (by > y)
+                        && x < f64::from(a.0) + (y - ay) / (by - ay) * f64::from(b.0 - a.0)
+                })
+                .count()
+                % 2
+                == 1
+        };
+        for i in 0..40 {
+            for j in 0..60 {
+                let c = (f64::from(i) * 0.25 - 0.1, f64::from(j) * 0.25 - 0.1);
+                assert_eq!(inside(&full, c), inside(&reduced, c), "{c:?}");
             }
         }
     }

@@ -45,7 +45,8 @@ pub fn columns_of(
     };
     let mut last_y = f64::NAN;
     for (x, y) in points {
-        if !((x0..=x1).contains(&x) && y.is_finite()) {
+        // (x0..=x1).contains(&x), without RangeInclusive's exhaustion flag.
+        if !(x >= x0 && x <= x1 && y.is_finite()) {
             continue;
         }
         let k = (((x - x0) * scale) as usize).min(columns - 1);

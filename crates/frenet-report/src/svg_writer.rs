@@ -124,11 +124,13 @@ impl<'a> SvgWriter<'a> {
 fn push_hex(buf: &mut String, color: BackendColor) {
     const HEX: &[u8; 16] = b"0123456789ABCDEF";
     let (r, g, b) = color.rgb;
-    buf.push('#');
-    for v in [r, g, b] {
-        buf.push(HEX[(v >> 4) as usize] as char);
-        buf.push(HEX[(v & 15) as usize] as char);
+    let mut text = [b'#'; 7];
+    for (k, v) in [r, g, b].into_iter().enumerate() {
+        text[1 + 2 * k] = HEX[(v >> 4) as usize];
+        text[2 + 2 * k] = HEX[(v & 15) as usize];
     }
+    // Seven ASCII bytes, pushed at once.
+    buf.push_str(std::str::from_utf8(&text).unwrap_or("#000000"));
 }
 
 /// plotters' escaping of text and attribute values (`< > & " '`); a value without any of them

@@ -10,7 +10,7 @@
 //! the time loop stays allocation-free and its speed does not depend on the disk.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, sync_channel};
 use std::thread::JoinHandle;
@@ -44,7 +44,7 @@ struct Active {
     empty: Receiver<Vec<f64>>,
     /// The thread gave up (a write failed): nothing more is handed over; `finish` reports it.
     dead: bool,
-    writer: JoinHandle<std::io::Result<BufWriter<File>>>,
+    writer: JoinHandle<std::io::Result<File>>,
 }
 
 impl CsvStream {
@@ -75,8 +75,9 @@ impl CsvStream {
         let mut header = names.join(",").into_bytes();
         header.push(b'\n');
         let writer = std::thread::Builder::new().name("frenet-csv".into()).spawn(
-            move || -> std::io::Result<BufWriter<File>> {
-                let mut out = BufWriter::with_capacity(1 << 20, file);
+            move || -> std::io::Result<File> {
+                // Blocks of text are written whole: no buffer in between to copy them through.
+                let mut out = file;
                 out.write_all(&header)?;
                 // ~20 bytes per value; sized so that a block never grows it.
                 let mut text = Vec::with_capacity(MAX_BLOCK_ROWS * width * 26);

@@ -109,19 +109,38 @@ impl Controller for Cascade {
         ]
     }
 
+    /// Inlined into the caller: the simulator calls it statically ([`Controller`] is `Any`),
+    /// and inlined the input struct and the call's frame and argument set-up vanish.
+    #[inline(always)]
     fn tick(&mut self, input: &ControlInput<'_>, out: &mut ControlOutput) {
         let n = self.joints();
         let st = &mut self.kinematic;
-        st.update(input);
+        st.update_q_dot_ref(input);
         st.report_into(out);
         let (e_q, k) = (&input.states[..n], input.states[n]);
-        let (e_norm, k_dot) =
-            self.dynamic
-                .eval_into(st.e_q_dot.as_slice(), e_q, k, &mut self.e, &mut out.u);
+        // The signals q̇_ref | ė_q | e_q | ‖E‖ | K, and ė_q (eq. 16) written in the one loop that
+        // computes it, to the stage, ė_q's derivative slot and the signals (no copies after).
+        let (sig_q_dot_ref, rest) = out.signals[..3 * n + 2].split_at_mut(n);
+        let (sig_e_q_dot, rest) = rest.split_at_mut(n);
+        let (sig_e_q, sig_rest) = rest.split_at_mut(n);
+        let state_dot = &mut out.state_dot[..n + 1];
+        let (q_dot, q_dot_ref) = (&input.q_dot[..n], &st.q_dot_ref.as_slice()[..n]);
+        let e_q_dot = &mut st.e_q_dot.as_mut_slice()[..n];
+        for i in 0..n {
+            let (qr, e) = (q_dot_ref[i], q_dot[i] - q_dot_ref[i]);
+            e_q_dot[i] = e;
+            state_dot[i] = e;
+            sig_q_dot_ref[i] = qr;
+            sig_e_q_dot[i] = e;
+        }
+        sig_e_q.copy_from_slice(e_q);
+        let (e_norm, k_dot) = self
+            .dynamic
+            .eval_into(e_q_dot, e_q, k, &mut self.e, &mut out.u);
         self.e_norm = e_norm;
         self.k_dot = k_dot;
-        out.state_dot[..n].copy_from_slice(st.e_q_dot.as_slice());
-        out.state_dot[n] = k_dot;
+        state_dot[n] = k_dot;
+        (sig_rest[0], sig_rest[1]) = (e_norm, k);
         if let Some(u_max) = &self.anti_windup {
             // u = −K(K_d ė_q + K_p e_q): integrating ė_q,i grows |u_i| when ė_q,i·u_i < 0.
             let mut any = false;
@@ -139,12 +158,6 @@ impl Controller for Cascade {
                 out.state_dot[n] = 0.0;
             }
         }
-        let sig = &mut out.signals;
-        sig[..n].copy_from_slice(st.q_dot_ref.as_slice());
-        sig[n..2 * n].copy_from_slice(st.e_q_dot.as_slice());
-        sig[2 * n..3 * n].copy_from_slice(e_q);
-        sig[3 * n] = e_norm;
-        sig[3 * n + 1] = k;
     }
 
     /// e_q advances with the end-of-step velocity when it is known (see the trait), K by

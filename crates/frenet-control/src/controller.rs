@@ -255,7 +255,9 @@ impl VelocityFeedback {
 
 /// A control law. Implementations allocate nothing in `tick`, `advance` and
 /// `velocity_feedback` (checked for every built-in law by the simulator's allocation tests).
-pub trait Controller: Send + std::fmt::Debug {
+///
+/// `Any` lets the simulator recognize the built-in [`crate::Cascade`] and call it statically.
+pub trait Controller: std::any::Any + Send + std::fmt::Debug {
     /// The law's name as in scenario files (e.g. "lambda-tracking").
     fn name(&self) -> &str;
 

@@ -2,6 +2,8 @@
 //! (eqs. 9–13), the reference velocity of eq. (14) and the velocity error ė_q = q̇ − q̇_ref of
 //! eq. (16). A law's `tick` calls [`KinematicStage::update`] and then computes its torque.
 
+use frenet_math::frame::Frame;
+
 use crate::controller::{ControlInput, ControlOutput, Needs, PathRates, Status};
 use crate::kinematic::{KinematicController, KinematicReport};
 use crate::math::{Mat3, Mat3xN, Vec3, VecN};
@@ -135,8 +137,22 @@ impl KinematicStage {
     }
 
     /// Eqs. (9)–(14) at the input, then ė_q (eq. 16), with F (eq. 13) at the actual ṡ = φ·ṡ_d.
-    /// Allocation-free.
+    /// Allocation-free. Always inlined: it is most of a cascade law's tick, the position-only
+    /// path is short once the orientation task is out of line, and inlined into the simulator's
+    /// tick the [`ControlInput`] struct is never built in memory.
+    #[inline(always)]
     pub fn update(&mut self, input: &ControlInput<'_>) {
+        self.update_q_dot_ref(input);
+        let e_q_dot = self.e_q_dot.as_mut_slice().iter_mut();
+        for ((e, &qd), &qr) in e_q_dot.zip(input.q_dot).zip(self.q_dot_ref.as_slice()) {
+            *e = qd - qr;
+        }
+    }
+
+    /// [`KinematicStage::update`] without ė_q: for a law that computes ė_q = q̇ − q̇_ref itself
+    /// in the loop that writes it to its outputs (`e_q_dot` is then the law's to fill).
+    #[inline(always)]
+    pub fn update_q_dot_ref(&mut self, input: &ControlInput<'_>) {
         let s_dot = match self.path_speed {
             PathSpeedLaw::Profile => {
                 self.s_dot_factor = 1.0;
@@ -161,34 +177,43 @@ impl KinematicStage {
                 &mut self.q_dot_ref,
                 &mut self.scratch,
             ),
-            Some(task) => {
-                let r = input
-                    .r
-                    .expect("a stage with an orientation task declares Needs::orientation");
-                let j_w = input
-                    .j_w
-                    .expect("a stage with an orientation task declares Needs::orientation");
-                self.orient.update(&task.goal, input.frame, s_dot, r, j_w);
-                stacked_q_dot_ref_into(
-                    &self.law,
-                    task.k_o,
-                    &self.coords,
-                    &mut self.orient,
-                    &self.d_d,
-                    &self.d_dot_d,
-                    input.q,
-                    &mut self.q_dot_ref,
-                    &mut self.scratch,
-                )
-            }
+            Some(_) => self.stacked_q_dot_ref(input.frame, input.q, input.r, input.j_w, s_dot),
         };
         if let Some(limit) = &self.velocity_limit {
             self.velocity_scale = scale_into_limits(&mut self.q_dot_ref, limit);
         }
-        let e_q_dot = self.e_q_dot.as_mut_slice().iter_mut();
-        for ((e, &qd), &qr) in e_q_dot.zip(input.q_dot).zip(self.q_dot_ref.as_slice()) {
-            *e = qd - qr;
-        }
+    }
+
+    /// q̇_ref of the position and orientation tasks stacked (eq. 27), out of line so that the
+    /// position-only update stays small enough to inline; it takes the input's fields, not the
+    /// input, so that inlined the input is never built in memory.
+    #[inline(never)]
+    fn stacked_q_dot_ref(
+        &mut self,
+        frame: &Frame,
+        q: &[f64],
+        r: Option<&Mat3>,
+        j_w: Option<&Mat3xN>,
+        s_dot: f64,
+    ) -> KinematicReport {
+        let task = self
+            .orientation
+            .as_ref()
+            .expect("called with an orientation task");
+        let r = r.expect("a stage with an orientation task declares Needs::orientation");
+        let j_w = j_w.expect("a stage with an orientation task declares Needs::orientation");
+        self.orient.update(&task.goal, frame, s_dot, r, j_w);
+        stacked_q_dot_ref_into(
+            &self.law,
+            task.k_o,
+            &self.coords,
+            &mut self.orient,
+            &self.d_d,
+            &self.d_dot_d,
+            q,
+            &mut self.q_dot_ref,
+            &mut self.scratch,
+        )
     }
 
     /// q̈_ref = d/dt q̇_ref along the motion, the time derivative of eq. (14), into `q_ddot_ref`,

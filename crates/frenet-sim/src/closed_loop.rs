@@ -10,11 +10,12 @@
 //! function of x: there is no algebraic loop
 //! (docs/reference.md#readings-of-what-the-paper-leaves-open).
 
+use std::any::Any;
 use std::sync::Arc;
 
 use frenet_control::math::{Mat3, Mat3xN, Vec3, VecN};
 use frenet_control::{
-    ControlInput, ControlOutput, Controller, FeedbackKind, ModelTerms, Needs, PathRates,
+    Cascade, ControlInput, ControlOutput, Controller, FeedbackKind, ModelTerms, Needs, PathRates,
     Projection, ProjectionFailure, VelocityFeedback,
 };
 use frenet_path::{Frame, Path};
@@ -51,6 +52,60 @@ impl Layout {
     pub fn s(&self) -> usize {
         2 * self.n + self.n_states
     }
+}
+
+/// The loop's controller: the paper's λ-tracking cascade called statically, so that its tick
+/// inlines into the loop's as before the [`Controller`] interface (the `dyn` call, its frame and
+/// the argument set-up cost 8 % of the paper tick's instructions), every other law through
+/// `dyn Controller`. Dereferences to `dyn Controller` for everything off the per-tick path.
+#[derive(Debug)]
+pub enum LoopController {
+    LambdaTracking(Box<Cascade>),
+    Dyn(Box<dyn Controller>),
+}
+
+impl LoopController {
+    /// `controller`, unboxed to [`LoopController::LambdaTracking`] when it is a [`Cascade`].
+    pub fn new(controller: Box<dyn Controller>) -> Self {
+        let any: &dyn Any = &*controller;
+        if !any.is::<Cascade>() {
+            return LoopController::Dyn(controller);
+        }
+        let any: Box<dyn Any> = controller;
+        match any.downcast::<Cascade>() {
+            Ok(c) => LoopController::LambdaTracking(c),
+            Err(_) => unreachable!("the type was checked just before"),
+        }
+    }
+}
+
+impl std::ops::Deref for LoopController {
+    type Target = dyn Controller;
+    fn deref(&self) -> &Self::Target {
+        match self {
+            LoopController::LambdaTracking(c) => c.as_ref(),
+            LoopController::Dyn(c) => c.as_ref(),
+        }
+    }
+}
+
+impl std::ops::DerefMut for LoopController {
+    fn deref_mut(&mut self) -> &mut Self::Target {
+        match self {
+            LoopController::LambdaTracking(c) => c.as_mut(),
+            LoopController::Dyn(c) => c.as_mut(),
+        }
+    }
+}
+
+/// `$body` with `$c` bound to the concrete law (a static call for λ-tracking).
+macro_rules! with_law {
+    ($controller:expr, $c:ident => $body:expr) => {
+        match $controller {
+            LoopController::LambdaTracking($c) => $body,
+            LoopController::Dyn($c) => $body,
+        }
+    };
 }
 
 /// The plant as it really is: its model and the effects of real actuators.
@@ -96,7 +151,7 @@ pub struct ClosedLoop {
     /// q̈ of the last forward-dynamics evaluation [rad/s²].
     q_ddot: DVector<f64>,
     pub path: Arc<Path>,
-    pub controller: Box<dyn Controller>,
+    pub controller: LoopController,
     needs: Needs,
     pub tip: FrameId,
     /// The outputs of the last controller evaluation.
@@ -157,6 +212,15 @@ impl ClosedLoop {
         };
         let frame = path.frame(path.domain().s_start);
         let controller_projection = controller.projection();
+        let controller = LoopController::new(controller);
+        debug_assert!(
+            !matches!(controller, LoopController::LambdaTracking(_))
+                || Needs {
+                    orientation: false,
+                    ..controller.needs()
+                } == Needs::default(),
+            "control_with passes λ-tracking no model terms"
+        );
         ClosedLoop {
             layout,
             data: model.new_data(),
@@ -174,7 +238,7 @@ impl ClosedLoop {
             model,
             path,
             needs: controller.needs(),
-            out: ControlOutput::for_controller(controller.as_ref()),
+            out: ControlOutput::for_controller(&*controller),
             controller,
             frame,
             s: 0.0,
@@ -307,33 +371,54 @@ impl ClosedLoop {
         }
         self.project(x[l.s()]);
         let s = self.s;
-        self.update_model_terms(q, q_dot);
-        let nd = self.needs;
-        if nd.path_rates {
-            self.path_rates = path_rates(&self.path, s, t);
+        if let LoopController::LambdaTracking(c) = &mut self.controller {
+            // Its needs are the stage's (R and J_ω at most, checked in `new`): no model terms,
+            // and inlined, no input struct in memory.
+            let input = ControlInput {
+                t,
+                s,
+                s_dot_d,
+                frame: &self.frame,
+                q,
+                q_dot,
+                p: &self.p,
+                j_v: &self.j_v,
+                r: self.needs.orientation.then_some(&self.r_tip),
+                j_w: self.needs.orientation.then_some(&self.j_w),
+                model: ModelTerms::default(),
+                path_rates: None,
+                states: &x[l.states()],
+            };
+            c.tick(&input, &mut self.out);
+        } else {
+            self.update_model_terms(q, q_dot);
+            let nd = self.needs;
+            if nd.path_rates {
+                self.path_rates = path_rates(&self.path, s, t);
+            }
+            let model = ModelTerms {
+                m: nd.mass_matrix.then_some(&self.m_nominal),
+                nle: nd.bias.then_some(&self.nle_nominal),
+                g: nd.gravity.then_some(&self.g_nominal),
+                j_v_dot: nd.j_v_dot.then_some(&self.j_v_dot),
+            };
+            let input = ControlInput {
+                t,
+                s,
+                s_dot_d,
+                frame: &self.frame,
+                q,
+                q_dot,
+                p: &self.p,
+                j_v: &self.j_v,
+                r: self.needs.orientation.then_some(&self.r_tip),
+                j_w: self.needs.orientation.then_some(&self.j_w),
+                model,
+                path_rates: nd.path_rates.then_some(&self.path_rates),
+                states: &x[l.states()],
+            };
+            self.controller.tick(&input, &mut self.out);
         }
-        let model = ModelTerms {
-            m: nd.mass_matrix.then_some(&self.m_nominal),
-            nle: nd.bias.then_some(&self.nle_nominal),
-            g: nd.gravity.then_some(&self.g_nominal),
-            j_v_dot: nd.j_v_dot.then_some(&self.j_v_dot),
-        };
-        let input = ControlInput {
-            t,
-            s,
-            s_dot_d,
-            frame: &self.frame,
-            q,
-            q_dot,
-            p: &self.p,
-            j_v: &self.j_v,
-            r: self.needs.orientation.then_some(&self.r_tip),
-            j_w: self.needs.orientation.then_some(&self.j_w),
-            model,
-            path_rates: nd.path_rates.then_some(&self.path_rates),
-            states: &x[l.states()],
-        };
-        self.controller.tick(&input, &mut self.out);
         self.s_dot = match self.projection {
             Projection::NonOrthogonal => self.out.s_dot_factor * s_dot_d,
             Projection::Orthogonal => self.orthogonal_s_dot(q_dot),
@@ -457,8 +542,11 @@ impl ClosedLoop {
     pub fn semi_implicit_step(&mut self, t: f64, x: &mut [f64], h: f64) -> bool {
         let l = self.layout;
         let n = l.n;
-        self.controller
-            .velocity_feedback(&x[l.states()], &self.out, &mut self.feedback);
+        with_law!(&self.controller, c => c.velocity_feedback(
+            &x[l.states()],
+            &self.out,
+            &mut self.feedback
+        ));
         let (pm, pd) = if self.shared_plant {
             (&self.model, &mut self.data)
         } else {
@@ -537,12 +625,12 @@ impl ClosedLoop {
             x[n + i] = q_dot_new;
         }
         let (head, tail) = x.split_at_mut(l.states().start);
-        self.controller.advance(
+        with_law!(&mut self.controller, c => c.advance(
             &self.out,
             &mut tail[..l.n_states],
             h,
-            Some(&head[l.q_dot()]),
-        );
+            Some(&head[l.q_dot()])
+        ));
         match self.projection {
             Projection::NonOrthogonal => {
                 x[l.s()] += h * self.out.s_dot_factor * self.path.profile().s_dot(t + 0.5 * h);
@@ -560,8 +648,7 @@ impl ClosedLoop {
     /// under the orthogonal projection).
     pub fn advance_controller(&mut self, x: &mut [f64], dt: f64) {
         let l = self.layout;
-        self.controller
-            .advance(&self.out, &mut x[l.states()], dt, None);
+        with_law!(&mut self.controller, c => c.advance(&self.out, &mut x[l.states()], dt, None));
         match self.projection {
             Projection::NonOrthogonal => x[l.s()] += dt * self.s_dot,
             Projection::Orthogonal => x[l.s()] = self.s + dt * self.s_dot,

@@ -117,26 +117,28 @@ impl Controller for Cascade {
         let st = &mut self.kinematic;
         st.update_q_dot_ref(input);
         st.report_into(out);
-        let (e_q, k) = (&input.states[..n], input.states[n]);
+        let states = &input.states[..n + 1];
+        let (e_q, k) = (&states[..n], states[n]);
         // The signals q̇_ref | ė_q | e_q | ‖E‖ | K, and ė_q (eq. 16) written in the one loop that
         // computes it, to the stage, ė_q's derivative slot and the signals (no copies after).
         let (sig_q_dot_ref, rest) = out.signals[..3 * n + 2].split_at_mut(n);
         let (sig_e_q_dot, rest) = rest.split_at_mut(n);
         let (sig_e_q, sig_rest) = rest.split_at_mut(n);
         let state_dot = &mut out.state_dot[..n + 1];
-        let (q_dot, q_dot_ref) = (&input.q_dot[..n], &st.q_dot_ref.as_slice()[..n]);
-        let e_q_dot = &mut st.e_q_dot.as_mut_slice()[..n];
-        for i in 0..n {
-            let (qr, e) = (q_dot_ref[i], q_dot[i] - q_dot_ref[i]);
-            e_q_dot[i] = e;
-            state_dot[i] = e;
-            sig_q_dot_ref[i] = qr;
-            sig_e_q_dot[i] = e;
-        }
+        let e_q_dot = st.e_q_dot.as_mut_slice();
+        let q_dot_ref = st.q_dot_ref.as_slice();
+        e_q_dot_into(
+            input.q_dot,
+            q_dot_ref,
+            e_q_dot,
+            &mut state_dot[..n],
+            sig_e_q_dot,
+            sig_q_dot_ref,
+        );
         sig_e_q.copy_from_slice(e_q);
-        let (e_norm, k_dot) = self
-            .dynamic
-            .eval_into(e_q_dot, e_q, k, &mut self.e, &mut out.u);
+        let (e_norm, k_dot) =
+            self.dynamic
+                .eval_into(st.e_q_dot.as_slice(), e_q, k, &mut self.e, &mut out.u);
         self.e_norm = e_norm;
         self.k_dot = k_dot;
         state_dot[n] = k_dot;
@@ -205,5 +207,27 @@ impl Controller for Cascade {
             *d = k * kd;
             *u_rest = *d * q_dot_ref - k * kp * e_q;
         }
+    }
+}
+
+/// ė_q = q̇ − q̇_ref (eq. 16) into each of `a`, `b`, `c`, and q̇_ref into `q_dot_ref_out`, n values
+/// each. Distinct `&mut` slices, so that inlined the compiler knows they do not overlap and
+/// vectorizes the loop without run-time overlap checks.
+#[inline(always)]
+fn e_q_dot_into(
+    q_dot: &[f64],
+    q_dot_ref: &[f64],
+    a: &mut [f64],
+    b: &mut [f64],
+    c: &mut [f64],
+    q_dot_ref_out: &mut [f64],
+) {
+    let n = q_dot_ref_out.len();
+    let (q_dot, q_dot_ref) = (&q_dot[..n], &q_dot_ref[..n]);
+    let (a, b, c) = (&mut a[..n], &mut b[..n], &mut c[..n]);
+    for i in 0..n {
+        let e = q_dot[i] - q_dot_ref[i];
+        (a[i], b[i], c[i]) = (e, e, e);
+        q_dot_ref_out[i] = q_dot_ref[i];
     }
 }

@@ -757,3 +757,103 @@ impl OdeSystem for HeldPlant<'_> {
         dx[n..].copy_from_slice(self.cl.q_ddot.as_slice());
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use frenet_control::{KinematicController, KinematicStage, LambdaTracking, Signal};
+    use frenet_path::{Handedness, Helix, ProfileSpec};
+    use nalgebra::Vector3;
+
+    /// λ-tracking behind a wrapper the loop does not recognize: it takes the `dyn` path.
+    #[derive(Debug)]
+    struct Opaque(Cascade);
+
+    impl Controller for Opaque {
+        fn name(&self) -> &str {
+            self.0.name()
+        }
+        fn joints(&self) -> usize {
+            self.0.joints()
+        }
+        fn needs(&self) -> Needs {
+            self.0.needs()
+        }
+        fn projection(&self) -> Projection {
+            self.0.projection()
+        }
+        fn state_names(&self) -> Vec<String> {
+            self.0.state_names()
+        }
+        fn set_initial_relative_orientation(&mut self, r_rel: &Mat3) {
+            self.0.set_initial_relative_orientation(r_rel)
+        }
+        fn initial_states(&self, states: &mut [f64]) {
+            self.0.initial_states(states)
+        }
+        fn signals(&self) -> Vec<Signal> {
+            self.0.signals()
+        }
+        fn tick(&mut self, input: &ControlInput<'_>, out: &mut ControlOutput) {
+            self.0.tick(input, out)
+        }
+        fn advance(&mut self, out: &ControlOutput, x: &mut [f64], dt: f64, v: Option<&[f64]>) {
+            self.0.advance(out, x, dt, v)
+        }
+        fn velocity_feedback(&self, x: &[f64], out: &ControlOutput, fb: &mut VelocityFeedback) {
+            self.0.velocity_feedback(x, out, fb)
+        }
+    }
+
+    /// The paper case (section 5) with `controller`.
+    fn paper(controller: Box<dyn Controller>) -> crate::Simulation {
+        let model = Model::builtin("kinova-gen3").unwrap();
+        let helix = Helix::new(0.5, 0.05, Handedness::Right, 0.0);
+        let turn = helix.turn_length();
+        let spec = ProfileSpec::Constant { s_dot: 0.25 };
+        let path = Path::from_curve(Box::new(helix), &spec, Some(turn)).unwrap();
+        let q0_deg = [-1.34, 87.65, -3.02, 108.60, -1.54, -106.32, -87.16];
+        let q0: Vec<f64> = q0_deg.iter().map(|d: &f64| d.to_radians()).collect();
+        crate::SimulationBuilder::new(model, Arc::new(path), controller)
+            .q0(&q0)
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn lambda_tracking_called_statically_steps_bit_for_bit_as_through_dyn() {
+        let kinematic = KinematicStage::new(
+            KinematicController::paper(Vector3::repeat(50.0)),
+            Vector3::zeros(),
+            Vector3::zeros(),
+            7,
+        );
+        let law = LambdaTracking {
+            k_p: DVector::from_element(7, 5.0),
+            k_d: DVector::from_element(7, 5.0),
+            lambda: 0.1,
+            k_max: None,
+        };
+        let cascade = Cascade::new(kinematic, law, 1.0);
+        let start = paper(Box::new(cascade.clone())).x().to_vec();
+        let mut fast = paper(Box::new(cascade.clone()));
+        let mut slow = paper(Box::new(Opaque(cascade)));
+        let (a, b) = (
+            &fast.closed_loop().controller,
+            &slow.closed_loop().controller,
+        );
+        assert!(matches!(a, LoopController::LambdaTracking(_)));
+        assert!(matches!(b, LoopController::Dyn(_)));
+        for _ in 0..300 {
+            fast.step().unwrap();
+            slow.step().unwrap();
+        }
+        assert_eq!(fast.x(), slow.x());
+        let (a, b) = (&fast.closed_loop().out, &slow.closed_loop().out);
+        assert_eq!(a.signals, b.signals);
+        assert_eq!(a.state_dot, b.state_dot);
+        assert_eq!(a.u, b.u);
+        // Not two states that never moved: q, q̇, e_q, K and s all left x(0).
+        assert!(fast.x().iter().zip(&start).all(|(x, x0)| x != x0));
+    }
+}

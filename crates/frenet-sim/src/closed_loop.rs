@@ -10,11 +10,12 @@
 //! function of x: there is no algebraic loop
 //! (docs/reference.md#readings-of-what-the-paper-leaves-open).
 
+use std::any::Any;
 use std::sync::Arc;
 
 use frenet_control::math::{Mat3, Mat3xN, Vec3, VecN};
 use frenet_control::{
-    ControlInput, ControlOutput, Controller, FeedbackKind, ModelTerms, Needs, PathRates,
+    Cascade, ControlInput, ControlOutput, Controller, FeedbackKind, ModelTerms, Needs, PathRates,
     Projection, ProjectionFailure, VelocityFeedback,
 };
 use frenet_path::{Frame, Path};
@@ -51,6 +52,60 @@ impl Layout {
     pub fn s(&self) -> usize {
         2 * self.n + self.n_states
     }
+}
+
+/// The loop's controller: the paper's λ-tracking cascade called statically, so that its tick
+/// inlines into the loop's as before the [`Controller`] interface (the `dyn` call, its frame and
+/// the argument set-up cost 8 % of the paper tick's instructions), every other law through
+/// `dyn Controller`. Dereferences to `dyn Controller` for everything off the per-tick path.
+#[derive(Debug)]
+pub enum LoopController {
+    LambdaTracking(Box<Cascade>),
+    Dyn(Box<dyn Controller>),
+}
+
+impl LoopController {
+    /// `controller`, unboxed to [`LoopController::LambdaTracking`] when it is a [`Cascade`].
+    pub fn new(controller: Box<dyn Controller>) -> Self {
+        let any: &dyn Any = &*controller;
+        if !any.is::<Cascade>() {
+            return LoopController::Dyn(controller);
+        }
+        let any: Box<dyn Any> = controller;
+        match any.downcast::<Cascade>() {
+            Ok(c) => LoopController::LambdaTracking(c),
+            Err(_) => unreachable!("the type was checked just before"),
+        }
+    }
+}
+
+impl std::ops::Deref for LoopController {
+    type Target = dyn Controller;
+    fn deref(&self) -> &Self::Target {
+        match self {
+            LoopController::LambdaTracking(c) => c.as_ref(),
+            LoopController::Dyn(c) => c.as_ref(),
+        }
+    }
+}
+
+impl std::ops::DerefMut for LoopController {
+    fn deref_mut(&mut self) -> &mut Self::Target {
+        match self {
+            LoopController::LambdaTracking(c) => c.as_mut(),
+            LoopController::Dyn(c) => c.as_mut(),
+        }
+    }
+}
+
+/// `$body` with `$c` bound to the concrete law (a static call for λ-tracking).
+macro_rules! with_law {
+    ($controller:expr, $c:ident => $body:expr) => {
+        match $controller {
+            LoopController::LambdaTracking($c) => $body,
+            LoopController::Dyn($c) => $body,
+        }
+    };
 }
 
 /// The plant as it really is: its model and the effects of real actuators.
@@ -96,7 +151,7 @@ pub struct ClosedLoop {
     /// q̈ of the last forward-dynamics evaluation [rad/s²].
     q_ddot: DVector<f64>,
     pub path: Arc<Path>,
-    pub controller: Box<dyn Controller>,
+    pub controller: LoopController,
     needs: Needs,
     pub tip: FrameId,
     /// The outputs of the last controller evaluation.
@@ -157,6 +212,15 @@ impl ClosedLoop {
         };
         let frame = path.frame(path.domain().s_start);
         let controller_projection = controller.projection();
+        let controller = LoopController::new(controller);
+        debug_assert!(
+            !matches!(controller, LoopController::LambdaTracking(_))
+                || Needs {
+                    orientation: false,
+                    ..controller.needs()
+                } == Needs::default(),
+            "control_with passes λ-tracking no model terms"
+        );
         ClosedLoop {
             layout,
             data: model.new_data(),
@@ -174,7 +238,7 @@ impl ClosedLoop {
             model,
             path,
             needs: controller.needs(),
-            out: ControlOutput::for_controller(controller.as_ref()),
+            out: ControlOutput::for_controller(&*controller),
             controller,
             frame,
             s: 0.0,
@@ -307,33 +371,54 @@ impl ClosedLoop {
         }
         self.project(x[l.s()]);
         let s = self.s;
-        self.update_model_terms(q, q_dot);
-        let nd = self.needs;
-        if nd.path_rates {
-            self.path_rates = path_rates(&self.path, s, t);
+        if let LoopController::LambdaTracking(c) = &mut self.controller {
+            // Its needs are the stage's (R and J_ω at most, checked in `new`): no model terms,
+            // and inlined, no input struct in memory.
+            let input = ControlInput {
+                t,
+                s,
+                s_dot_d,
+                frame: &self.frame,
+                q,
+                q_dot,
+                p: &self.p,
+                j_v: &self.j_v,
+                r: self.needs.orientation.then_some(&self.r_tip),
+                j_w: self.needs.orientation.then_some(&self.j_w),
+                model: ModelTerms::default(),
+                path_rates: None,
+                states: &x[l.states()],
+            };
+            c.tick(&input, &mut self.out);
+        } else {
+            self.update_model_terms(q, q_dot);
+            let nd = self.needs;
+            if nd.path_rates {
+                self.path_rates = path_rates(&self.path, s, t);
+            }
+            let model = ModelTerms {
+                m: nd.mass_matrix.then_some(&self.m_nominal),
+                nle: nd.bias.then_some(&self.nle_nominal),
+                g: nd.gravity.then_some(&self.g_nominal),
+                j_v_dot: nd.j_v_dot.then_some(&self.j_v_dot),
+            };
+            let input = ControlInput {
+                t,
+                s,
+                s_dot_d,
+                frame: &self.frame,
+                q,
+                q_dot,
+                p: &self.p,
+                j_v: &self.j_v,
+                r: self.needs.orientation.then_some(&self.r_tip),
+                j_w: self.needs.orientation.then_some(&self.j_w),
+                model,
+                path_rates: nd.path_rates.then_some(&self.path_rates),
+                states: &x[l.states()],
+            };
+            self.controller.tick(&input, &mut self.out);
         }
-        let model = ModelTerms {
-            m: nd.mass_matrix.then_some(&self.m_nominal),
-            nle: nd.bias.then_some(&self.nle_nominal),
-            g: nd.gravity.then_some(&self.g_nominal),
-            j_v_dot: nd.j_v_dot.then_some(&self.j_v_dot),
-        };
-        let input = ControlInput {
-            t,
-            s,
-            s_dot_d,
-            frame: &self.frame,
-            q,
-            q_dot,
-            p: &self.p,
-            j_v: &self.j_v,
-            r: self.needs.orientation.then_some(&self.r_tip),
-            j_w: self.needs.orientation.then_some(&self.j_w),
-            model,
-            path_rates: nd.path_rates.then_some(&self.path_rates),
-            states: &x[l.states()],
-        };
-        self.controller.tick(&input, &mut self.out);
         self.s_dot = match self.projection {
             Projection::NonOrthogonal => self.out.s_dot_factor * s_dot_d,
             Projection::Orthogonal => self.orthogonal_s_dot(q_dot),
@@ -457,8 +542,11 @@ impl ClosedLoop {
     pub fn semi_implicit_step(&mut self, t: f64, x: &mut [f64], h: f64) -> bool {
         let l = self.layout;
         let n = l.n;
-        self.controller
-            .velocity_feedback(&x[l.states()], &self.out, &mut self.feedback);
+        with_law!(&self.controller, c => c.velocity_feedback(
+            &x[l.states()],
+            &self.out,
+            &mut self.feedback
+        ));
         let (pm, pd) = if self.shared_plant {
             (&self.model, &mut self.data)
         } else {
@@ -537,12 +625,12 @@ impl ClosedLoop {
             x[n + i] = q_dot_new;
         }
         let (head, tail) = x.split_at_mut(l.states().start);
-        self.controller.advance(
+        with_law!(&mut self.controller, c => c.advance(
             &self.out,
             &mut tail[..l.n_states],
             h,
-            Some(&head[l.q_dot()]),
-        );
+            Some(&head[l.q_dot()])
+        ));
         match self.projection {
             Projection::NonOrthogonal => {
                 x[l.s()] += h * self.out.s_dot_factor * self.path.profile().s_dot(t + 0.5 * h);
@@ -560,8 +648,7 @@ impl ClosedLoop {
     /// under the orthogonal projection).
     pub fn advance_controller(&mut self, x: &mut [f64], dt: f64) {
         let l = self.layout;
-        self.controller
-            .advance(&self.out, &mut x[l.states()], dt, None);
+        with_law!(&mut self.controller, c => c.advance(&self.out, &mut x[l.states()], dt, None));
         match self.projection {
             Projection::NonOrthogonal => x[l.s()] += dt * self.s_dot,
             Projection::Orthogonal => x[l.s()] = self.s + dt * self.s_dot,
@@ -668,5 +755,105 @@ impl OdeSystem for HeldPlant<'_> {
         self.cl.forward_dynamics(&x[..n], &x[n..]);
         dx[..n].copy_from_slice(&x[n..]);
         dx[n..].copy_from_slice(self.cl.q_ddot.as_slice());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use frenet_control::{KinematicController, KinematicStage, LambdaTracking, Signal};
+    use frenet_path::{Handedness, Helix, ProfileSpec};
+    use nalgebra::Vector3;
+
+    /// λ-tracking behind a wrapper the loop does not recognize: it takes the `dyn` path.
+    #[derive(Debug)]
+    struct Opaque(Cascade);
+
+    impl Controller for Opaque {
+        fn name(&self) -> &str {
+            self.0.name()
+        }
+        fn joints(&self) -> usize {
+            self.0.joints()
+        }
+        fn needs(&self) -> Needs {
+            self.0.needs()
+        }
+        fn projection(&self) -> Projection {
+            self.0.projection()
+        }
+        fn state_names(&self) -> Vec<String> {
+            self.0.state_names()
+        }
+        fn set_initial_relative_orientation(&mut self, r_rel: &Mat3) {
+            self.0.set_initial_relative_orientation(r_rel)
+        }
+        fn initial_states(&self, states: &mut [f64]) {
+            self.0.initial_states(states)
+        }
+        fn signals(&self) -> Vec<Signal> {
+            self.0.signals()
+        }
+        fn tick(&mut self, input: &ControlInput<'_>, out: &mut ControlOutput) {
+            self.0.tick(input, out)
+        }
+        fn advance(&mut self, out: &ControlOutput, x: &mut [f64], dt: f64, v: Option<&[f64]>) {
+            self.0.advance(out, x, dt, v)
+        }
+        fn velocity_feedback(&self, x: &[f64], out: &ControlOutput, fb: &mut VelocityFeedback) {
+            self.0.velocity_feedback(x, out, fb)
+        }
+    }
+
+    /// The paper case (section 5) with `controller`.
+    fn paper(controller: Box<dyn Controller>) -> crate::Simulation {
+        let model = Model::builtin("kinova-gen3").unwrap();
+        let helix = Helix::new(0.5, 0.05, Handedness::Right, 0.0);
+        let turn = helix.turn_length();
+        let spec = ProfileSpec::Constant { s_dot: 0.25 };
+        let path = Path::from_curve(Box::new(helix), &spec, Some(turn)).unwrap();
+        let q0_deg = [-1.34, 87.65, -3.02, 108.60, -1.54, -106.32, -87.16];
+        let q0: Vec<f64> = q0_deg.iter().map(|d: &f64| d.to_radians()).collect();
+        crate::SimulationBuilder::new(model, Arc::new(path), controller)
+            .q0(&q0)
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn lambda_tracking_called_statically_steps_bit_for_bit_as_through_dyn() {
+        let kinematic = KinematicStage::new(
+            KinematicController::paper(Vector3::repeat(50.0)),
+            Vector3::zeros(),
+            Vector3::zeros(),
+            7,
+        );
+        let law = LambdaTracking {
+            k_p: DVector::from_element(7, 5.0),
+            k_d: DVector::from_element(7, 5.0),
+            lambda: 0.1,
+            k_max: None,
+        };
+        let cascade = Cascade::new(kinematic, law, 1.0);
+        let start = paper(Box::new(cascade.clone())).x().to_vec();
+        let mut fast = paper(Box::new(cascade.clone()));
+        let mut slow = paper(Box::new(Opaque(cascade)));
+        let (a, b) = (
+            &fast.closed_loop().controller,
+            &slow.closed_loop().controller,
+        );
+        assert!(matches!(a, LoopController::LambdaTracking(_)));
+        assert!(matches!(b, LoopController::Dyn(_)));
+        for _ in 0..300 {
+            fast.step().unwrap();
+            slow.step().unwrap();
+        }
+        assert_eq!(fast.x(), slow.x());
+        let (a, b) = (&fast.closed_loop().out, &slow.closed_loop().out);
+        assert_eq!(a.signals, b.signals);
+        assert_eq!(a.state_dot, b.state_dot);
+        assert_eq!(a.u, b.u);
+        // Not two states that never moved: q, q̇, e_q, K and s all left x(0).
+        assert!(fast.x().iter().zip(&start).all(|(x, x0)| x != x0));
     }
 }

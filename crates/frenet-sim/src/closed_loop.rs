@@ -371,6 +371,9 @@ impl ClosedLoop {
         }
         self.project(x[l.s()]);
         let s = self.s;
+        // The input is written out in both branches on purpose: one input built before the
+        // dispatch, its model terms chosen at run time, costs the paper tick 53 instructions
+        // (2855 -> 2908 per tick under callgrind).
         if let LoopController::LambdaTracking(c) = &mut self.controller {
             // Its needs are the stage's (R and J_ω at most, checked in `new`): no model terms,
             // and inlined, no input struct in memory.

@@ -158,10 +158,10 @@ fn figures_are_written_as_the_files_asked_for() {
             })
             .count()
     };
-    for (flag, svg, png) in [("png", false, true), ("svg,png", true, true)] {
-        let out = dir.join(flag.replace(',', "-"));
+    // A half-second paper run into `out` with `--figures flag`.
+    let run = |out: &std::path::Path, flag: &str| {
         let out_s = out.display().to_string();
-        let (r, _) = frenet(&[
+        frenet(&[
             "run",
             "--out",
             &out_s,
@@ -170,8 +170,12 @@ fn figures_are_written_as_the_files_asked_for() {
             "-q",
             "--figures",
             flag,
-        ]);
-        assert_eq!(r.unwrap(), 0);
+        ])
+        .0
+    };
+    for (flag, svg, png) in [("png", false, true), ("svg,png", true, true)] {
+        let out = dir.join(flag.replace(',', "-"));
+        assert_eq!(run(&out, flag).unwrap(), 0);
         assert_eq!(files(&out, "svg") > 0, svg, "{flag}");
         assert_eq!(files(&out, "png") > 0, png, "{flag}");
         // The flag is an override of the scenario, kept in summary.json.
@@ -185,7 +189,6 @@ fn figures_are_written_as_the_files_asked_for() {
         );
     }
     let out = dir.join("bad");
-    let out_s = out.display().to_string();
     for (flag, expected) in [
         (
             "jpg",
@@ -193,16 +196,7 @@ fn figures_are_written_as_the_files_asked_for() {
         ),
         ("svg,svg", "output.figures[1]: \"svg\" is listed twice"),
     ] {
-        let (r, _) = frenet(&[
-            "run",
-            "--out",
-            &out_s,
-            "--duration",
-            "0.5",
-            "-q",
-            "--figures",
-            flag,
-        ]);
+        let r = run(&out, flag);
         let msg = format!("{:#}", r.unwrap_err());
         assert!(msg.contains(expected), "{flag}: {msg}");
         assert!(!out.exists(), "{flag}: nothing written");

@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, sync_channel};
 use std::thread::JoinHandle;
 
-use crate::output::{RowFormat, WriteError, format_rows_in_parts};
+use crate::output::{RowFormat, TEXT_PER_VALUE, WriteError, format_rows_in_parts};
 use crate::recorder::Recorder;
 
 /// Rows handed over at once at least (fewer wait for the next sample) ...
@@ -35,7 +35,6 @@ pub struct CsvStream {
 
 /// The writer thread and the run's end of its channels.
 struct Active {
-    width: usize,
     format: RowFormat,
     /// Rows handed over so far (the file holds, or will hold, rows 0..sent).
     sent: usize,
@@ -79,8 +78,8 @@ impl CsvStream {
                 // Blocks of text are written whole: no buffer in between to copy them through.
                 let mut out = file;
                 out.write_all(&header)?;
-                // ~20 bytes per value; sized so that a block never grows it.
-                let mut text = Vec::with_capacity(MAX_BLOCK_ROWS * width * 26);
+                // Sized as `format_rows` reserves for a block: it never grows.
+                let mut text = Vec::with_capacity(MAX_BLOCK_ROWS * width * TEXT_PER_VALUE);
                 for block in full_rx {
                     text.clear();
                     thread_format.format_rows(&mut text, &block);
@@ -98,7 +97,6 @@ impl CsvStream {
             Err(_) => return,
         };
         self.active = Some(Active {
-            width,
             format,
             sent: 0,
             spare: (0..BUFFERS)
@@ -118,7 +116,7 @@ impl CsvStream {
         let Some(a) = &mut self.active else {
             return;
         };
-        let rows = data.len() / a.width;
+        let rows = data.len() / a.format.width;
         if a.dead || rows - a.sent < MIN_BLOCK_ROWS {
             return;
         }
@@ -147,7 +145,6 @@ impl CsvStream {
             return Ok(self.path);
         };
         let Active {
-            width,
             format,
             sent,
             full,
@@ -156,6 +153,7 @@ impl CsvStream {
         } = a;
         // No more blocks: the thread writes those it has and returns the file.
         drop(full);
+        let width = format.width;
         let rows = rec.data.len() / width;
         let rest = &rec.data[sent.min(rows) * width..rows * width];
         // Formatted while the thread drains its queue.
@@ -188,7 +186,8 @@ impl Active {
         };
         let end = rows.min(self.sent + MAX_BLOCK_ROWS);
         buf.clear();
-        buf.extend_from_slice(&data[self.sent * self.width..end * self.width]);
+        let width = self.format.width;
+        buf.extend_from_slice(&data[self.sent * width..end * width]);
         // Never blocks: the channel holds as many blocks as there are buffers.
         match self.full.try_send(buf) {
             Ok(()) => self.sent = end,

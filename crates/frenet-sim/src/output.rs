@@ -85,7 +85,7 @@ pub fn write_timeseries_csv_in_parts(
 /// Bytes reserved per value: the paper case averages 20.4 (a full 17-digit value with its
 /// sign and comma is 23), and a buffer that has to grow copies itself and faults in twice
 /// the pages.
-const TEXT_PER_VALUE: usize = 24;
+pub(crate) const TEXT_PER_VALUE: usize = 24;
 
 /// The CSV text of whole rows, cut into one part per rayon worker when called from outside
 /// the pool (one part within it), formatted in parallel, in order.

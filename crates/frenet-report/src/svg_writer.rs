@@ -5,6 +5,13 @@
 //! number with `format!` into a fresh `String` and escaped every value char by char: ~180 M
 //! instructions of the ~800 M the paper case's figures cost (issue 17). `tests/svg_writer.rs`
 //! compares the two on the figures' drawings.
+//!
+//! One change on top, which `SvgWriter::new` makes and `SvgWriter::plotters_document` leaves
+//! out: consecutive opaque strokes of one colour and width (plotters' light mesh lines, its
+//! axis ticks: ~11 500 elements of the paper case's ~14 000) are written as the subpaths of one
+//! `<path>` instead of a `<line>` or `<polyline>` each. Painting opaque strokes of one colour
+//! one after the other or as one path covers the same pixels; the tests check that the merged
+//! document, split back into elements, is plotters' one.
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -44,11 +51,36 @@ pub struct SvgWriter<'a> {
     open: bool,
     opacity: Repeated,
     font_size: Repeated,
+    /// Whether opaque strokes are merged into paths (module docs).
+    merge_strokes: bool,
+    /// The colour and width of the `<path>` whose `d` is open, if one is.
+    open_stroke: Option<((u8, u8, u8), u32)>,
+    /// A polyline's points, while `draw_path` decides whether it merges.
+    points: Vec<BackendCoord>,
 }
 
 impl<'a> SvgWriter<'a> {
-    /// A document of `size` pixels in `buf` (cleared first), written to `file` by `present`.
+    /// A document of `size` pixels in `buf` (cleared first), written to `file` by `present`;
+    /// opaque strokes of one colour and width merged into paths (module docs).
     pub fn new(buf: &'a mut String, size: (u32, u32), file: Option<&'a Path>) -> Self {
+        Self::with_merging(buf, size, file, true)
+    }
+
+    /// The document plotters' `SVGBackend` writes, byte for byte: no strokes merged.
+    pub fn plotters_document(
+        buf: &'a mut String,
+        size: (u32, u32),
+        file: Option<&'a Path>,
+    ) -> Self {
+        Self::with_merging(buf, size, file, false)
+    }
+
+    fn with_merging(
+        buf: &'a mut String,
+        size: (u32, u32),
+        file: Option<&'a Path>,
+        merge_strokes: bool,
+    ) -> Self {
         buf.clear();
         let mut w = SvgWriter {
             buf,
@@ -57,6 +89,9 @@ impl<'a> SvgWriter<'a> {
             open: true,
             opacity: Repeated::default(),
             font_size: Repeated::default(),
+            merge_strokes,
+            open_stroke: None,
+            points: Vec::new(),
         };
         w.buf.push_str("<svg width=\"");
         w.int(size.0 as i64);
@@ -105,6 +140,46 @@ impl<'a> SvgWriter<'a> {
         self.buf.push_str("=\"");
         push_hex(self.buf, color);
         self.buf.push('"');
+    }
+
+    /// Appends `points` as a subpath of the open `<path>` of opaque strokes of `color` and
+    /// `width`, opening one (after closing another) if needed. Returns false, writing nothing,
+    /// when the stroke is not merged: merging is off, the stroke is not opaque, or one of its
+    /// segments is neither horizontal nor vertical (where opaque strokes of one colour cross
+    /// at an angle, painting them one after the other blends the antialiased edge twice and
+    /// one path blends it once: the 3D path's helix renders differently).
+    fn merged_stroke(&mut self, color: BackendColor, width: u32, points: &[BackendCoord]) -> bool {
+        let axis_aligned = points
+            .windows(2)
+            .all(|w| w[0].0 == w[1].0 || w[0].1 == w[1].1);
+        if !self.merge_strokes || color.alpha != 1.0 || points.is_empty() || !axis_aligned {
+            return false;
+        }
+        let key = (color.rgb, width);
+        if self.open_stroke != Some(key) {
+            self.close_stroke();
+            self.buf.push_str("<path fill=\"none\"");
+            self.color("stroke", color);
+            self.attr_int("stroke-width", width as i64);
+            self.buf.push_str(" d=\"");
+            self.open_stroke = Some(key);
+        }
+        let mut command = 'M';
+        for &(x, y) in points {
+            self.buf.push(command);
+            self.int(x as i64);
+            self.buf.push(' ');
+            self.int(y as i64);
+            command = 'L';
+        }
+        true
+    }
+
+    /// Ends the open `<path>` of merged strokes, if one is: before any other element.
+    fn close_stroke(&mut self) {
+        if self.open_stroke.take().is_some() {
+            self.buf.push_str("\"/>\n");
+        }
     }
 
     /// ` points="x,y x,y "` (plotters' trailing space kept).
@@ -165,6 +240,7 @@ impl DrawingBackend for SvgWriter<'_> {
     }
 
     fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.close_stroke();
         if self.open {
             self.buf.push_str("</svg>\n");
             self.open = false;
@@ -184,6 +260,7 @@ impl DrawingBackend for SvgWriter<'_> {
         if color.alpha == 0.0 {
             return Ok(());
         }
+        self.close_stroke();
         self.buf.push_str("<rect");
         self.attr_int("x", point.0 as i64);
         self.attr_int("y", point.1 as i64);
@@ -202,9 +279,10 @@ impl DrawingBackend for SvgWriter<'_> {
         style: &S,
     ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
         let color = style.color();
-        if color.alpha == 0.0 {
+        if color.alpha == 0.0 || self.merged_stroke(color, style.stroke_width(), &[from, to]) {
             return Ok(());
         }
+        self.close_stroke();
         self.buf.push_str("<line");
         self.opacity(color);
         self.color("stroke", color);
@@ -228,6 +306,7 @@ impl DrawingBackend for SvgWriter<'_> {
         if color.alpha == 0.0 {
             return Ok(());
         }
+        self.close_stroke();
         self.buf.push_str("<rect");
         self.attr_int("x", upper_left.0 as i64);
         self.attr_int("y", upper_left.1 as i64);
@@ -254,12 +333,22 @@ impl DrawingBackend for SvgWriter<'_> {
         if color.alpha == 0.0 {
             return Ok(());
         }
-        self.buf.push_str("<polyline fill=\"none\"");
-        self.opacity(color);
-        self.color("stroke", color);
-        self.attr_int("stroke-width", style.stroke_width() as i64);
-        self.points(path);
-        self.buf.push_str("/>\n");
+        // Collected into a buffer kept for the next: whether the stroke merges depends on all
+        // its segments. An empty polyline stays an element (it draws nothing either way).
+        let mut points = std::mem::take(&mut self.points);
+        points.clear();
+        points.extend(path);
+        let merged = self.merged_stroke(color, style.stroke_width(), &points);
+        if !merged {
+            self.close_stroke();
+            self.buf.push_str("<polyline fill=\"none\"");
+            self.opacity(color);
+            self.color("stroke", color);
+            self.attr_int("stroke-width", style.stroke_width() as i64);
+            self.points(points.iter().copied());
+            self.buf.push_str("/>\n");
+        }
+        self.points = points;
         Ok(())
     }
 
@@ -272,6 +361,7 @@ impl DrawingBackend for SvgWriter<'_> {
         if color.alpha == 0.0 {
             return Ok(());
         }
+        self.close_stroke();
         self.buf.push_str("<polygon");
         self.opacity(color);
         self.color("fill", color);
@@ -291,6 +381,7 @@ impl DrawingBackend for SvgWriter<'_> {
         if color.alpha == 0.0 {
             return Ok(());
         }
+        self.close_stroke();
         self.buf.push_str("<circle");
         self.attr_int("cx", center.0 as i64);
         self.attr_int("cy", center.1 as i64);
@@ -318,6 +409,7 @@ impl DrawingBackend for SvgWriter<'_> {
         if color.alpha == 0.0 {
             return Ok(());
         }
+        self.close_stroke();
         let (x0, y0) = pos;
         let anchor = style.anchor();
         self.buf.push_str("<text");

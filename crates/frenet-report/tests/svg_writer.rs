@@ -1,8 +1,9 @@
 //! The SVG writer (svg_writer.rs) writes the document plotters' own SVGBackend writes, byte for
 //! byte: the figures' drawings (a time-series figure with dense and sparse, solid and dashed
 //! series, a band, an early-end marker and rotated axis names; the 3D path with its inset; the
-//! sweep plots) on both backends; and each primitive's coordinates read back from its element
-//! are the ones drawn.
+//! sweep plots) on both backends when it merges no strokes; with its opaque strokes merged into
+//! paths, the document split back into one element per stroke is plotters' one; and each
+//! primitive's coordinates read back from its element are the ones drawn.
 
 use frenet_report::svg_writer::SvgWriter;
 use frenet_report::{
@@ -23,11 +24,18 @@ macro_rules! compare {
         }
         let mut ours = String::new();
         {
-            let $root = SvgWriter::new(&mut ours, size, None).into_drawing_area();
+            let $root = SvgWriter::plotters_document(&mut ours, size, None).into_drawing_area();
+            $draw.unwrap();
+            $root.present().unwrap();
+        }
+        let mut merged = String::new();
+        {
+            let $root = SvgWriter::new(&mut merged, size, None).into_drawing_area();
             $draw.unwrap();
             $root.present().unwrap();
         }
         assert!(theirs.len() > 1000, "a drawing of {} bytes", theirs.len());
+        assert_same_strokes(&theirs, &merged);
         if theirs != ours {
             let line = theirs
                 .lines()
@@ -41,6 +49,87 @@ macro_rules! compare {
             );
         }
     }};
+}
+
+/// One element of a document: an opaque stroke (colour, width, points) however it is
+/// written, or any other line of the document as it is.
+#[derive(Debug, PartialEq)]
+enum Item<'a> {
+    Stroke(&'a str, i64, Vec<(i64, i64)>),
+    Other(&'a str),
+}
+
+/// The value of attribute `name` in `element`.
+fn attr<'a>(element: &'a str, name: &str) -> Option<&'a str> {
+    let i = element.find(&format!(" {name}=\""))? + name.len() + 3;
+    element[i..].split('"').next()
+}
+
+/// A document's elements, each `<path>` of merged strokes split into its subpaths and each
+/// opaque `<line>` and `<polyline>` read as the stroke it draws.
+fn items(svg: &str) -> Vec<Item<'_>> {
+    let int = |s: &str| s.parse::<i64>().unwrap();
+    let mut out = Vec::new();
+    for line in svg.lines() {
+        let opaque = attr(line, "opacity") == Some("1");
+        if line.starts_with("<path ") {
+            assert_eq!(attr(line, "fill"), Some("none"), "{line}");
+            assert_eq!(attr(line, "opacity"), None, "{line}");
+            let (color, width) = (
+                attr(line, "stroke").unwrap(),
+                int(attr(line, "stroke-width").unwrap()),
+            );
+            for sub in attr(line, "d").unwrap().split('M').skip(1) {
+                let points = sub
+                    .split('L')
+                    .map(|p| {
+                        let (x, y) = p.split_once(' ').unwrap();
+                        (int(x), int(y))
+                    })
+                    .collect();
+                out.push(Item::Stroke(color, width, points));
+            }
+        } else if line.starts_with("<line ") && opaque {
+            let v = |n| int(attr(line, n).unwrap());
+            let points = vec![(v("x1"), v("y1")), (v("x2"), v("y2"))];
+            out.push(Item::Stroke(
+                attr(line, "stroke").unwrap(),
+                v("stroke-width"),
+                points,
+            ));
+        } else if line.starts_with("<polyline ") && opaque && attr(line, "points") != Some("") {
+            let points = attr(line, "points")
+                .unwrap()
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    (int(x), int(y))
+                })
+                .collect();
+            let width = int(attr(line, "stroke-width").unwrap());
+            out.push(Item::Stroke(attr(line, "stroke").unwrap(), width, points));
+        } else {
+            out.push(Item::Other(line));
+        }
+    }
+    out
+}
+
+/// `merged` draws the strokes and other elements of plotters' `theirs`, in its order, and
+/// merged some.
+fn assert_same_strokes(theirs: &str, merged: &str) {
+    let (a, b) = (items(theirs), items(merged));
+    assert!(
+        merged.lines().count() < theirs.lines().count(),
+        "no stroke was merged"
+    );
+    if let Some(k) = a.iter().zip(&b).position(|(x, y)| x != y) {
+        panic!(
+            "item {k} differs:\nplotters: {:?}\nmerged:   {:?}",
+            a[k], b[k]
+        );
+    }
+    assert_eq!(a.len(), b.len());
 }
 
 fn figure() -> Figure {
@@ -194,7 +283,7 @@ fn coordinates_read_back_are_those_drawn() {
     let mut text = String::new();
     {
         // The backend itself: a drawing area would clip to the canvas first.
-        let mut svg = SvgWriter::new(&mut text, (640, 480), None);
+        let mut svg = SvgWriter::plotters_document(&mut text, (640, 480), None);
         svg.draw_path([(-3, 7), (639, 479)], &BLACK.stroke_width(3))
             .unwrap();
         svg.draw_rect((10, 20), (110, 220), &RED, true).unwrap();

@@ -43,7 +43,7 @@ pub struct CompareArgs {
     /// Do not write figures.
     #[arg(long)]
     pub no_plots: bool,
-    /// The files each figure is written as: `svg`, `png` or `svg,png` [default: svg].
+    /// The files each figure is written as: `svg`, `png` or `svg,png`.
     #[arg(long, value_delimiter = ',', num_args = 1.., value_name = "FORMATS", default_value = "svg")]
     pub figures: Vec<String>,
 }

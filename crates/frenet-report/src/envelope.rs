@@ -36,38 +36,40 @@ pub fn columns_of(
         return out;
     }
     let scale = columns as f64 / (x1 - x0);
-    // The column being filled (index usize::MAX: none yet) and the last sample's y (NaN: none;
-    // the samples kept are finite), in registers rather than behind `out.last_mut()`.
-    let mut cur = Column {
-        index: usize::MAX,
-        lo: 0.0,
-        hi: 0.0,
-    };
+    let last_column = columns - 1;
+    // The column being filled (index usize::MAX: none yet), its range, and the last sample's
+    // y (NaN: none; the samples kept are finite), as plain locals so that they stay in
+    // registers; the comparisons are plain ones (all values here are finite), not f64::min's
+    // NaN handling: ~20 instructions a sample instead of ~70.
+    let (mut index, mut lo, mut hi) = (usize::MAX, 0.0_f64, 0.0_f64);
     let mut last_y = f64::NAN;
     for (x, y) in points {
         // (x0..=x1).contains(&x), without RangeInclusive's exhaustion flag.
         if !(x >= x0 && x <= x1 && y.is_finite()) {
             continue;
         }
-        let k = (((x - x0) * scale) as usize).min(columns - 1);
-        if k == cur.index {
-            cur.lo = cur.lo.min(y);
-            cur.hi = cur.hi.max(y);
+        let k = (((x - x0) * scale) as usize).min(last_column);
+        if k == index {
+            lo = if y < lo { y } else { lo };
+            hi = if y > hi { y } else { hi };
         } else {
-            if cur.index != usize::MAX {
-                out.push(cur);
+            if index != usize::MAX {
+                out.push(Column { index, lo, hi });
             }
-            // Joined to the previous column's last sample (min/max ignore the NaN of none).
-            cur = Column {
-                index: k,
-                lo: y.min(last_y),
-                hi: y.max(last_y),
+            index = k;
+            // Joined to the previous column's last sample, if there is one.
+            (lo, hi) = if last_y.is_nan() {
+                (y, y)
+            } else if y < last_y {
+                (y, last_y)
+            } else {
+                (last_y, y)
             };
         }
         last_y = y;
     }
-    if cur.index != usize::MAX {
-        out.push(cur);
+    if index != usize::MAX {
+        out.push(Column { index, lo, hi });
     }
     out
 }

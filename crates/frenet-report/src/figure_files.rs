@@ -21,7 +21,7 @@ thread_local! {
     /// fresh 3 MB buffer per figure cost ~800 page faults each (issue 17).
     static PIXELS: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
     /// The SVG document being written, kept likewise.
-    static SVG: std::cell::RefCell<String> = const { std::cell::RefCell::new(String::new()) };
+    static SVG: std::cell::RefCell<Vec<u8>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// Which files a figure is written as (`[output] figures`, docs/outputs.md). The SVG is the

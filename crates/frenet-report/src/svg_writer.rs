@@ -1,5 +1,5 @@
 //! A plotters backend writing the SVG document that plotters' own `SVGBackend` (plotters-svg
-//! 0.3.7) writes, byte for byte, into one buffer without `core::fmt`: integers through itoa,
+//! 0.3.7) writes, byte for byte, into one buffer without `core::fmt`: small integers as one word,
 //! colours from a table, an opacity or font size formatted once and reused while it repeats,
 //! attribute values pushed whole when they need no escaping. plotters' backend formatted every
 //! number with `format!` into a fresh `String` and escaped every value char by char: ~180 M
@@ -44,7 +44,7 @@ impl Repeated {
 /// The SVG backend: the document grows in a caller's buffer and is written to `file` (if any)
 /// by `present`.
 pub struct SvgWriter<'a> {
-    buf: &'a mut String,
+    buf: &'a mut Vec<u8>,
     size: (u32, u32),
     file: Option<&'a Path>,
     /// The root element is open until `present`.
@@ -62,13 +62,13 @@ pub struct SvgWriter<'a> {
 impl<'a> SvgWriter<'a> {
     /// A document of `size` pixels in `buf` (cleared first), written to `file` by `present`;
     /// opaque strokes of one colour and width merged into paths (module docs).
-    pub fn new(buf: &'a mut String, size: (u32, u32), file: Option<&'a Path>) -> Self {
+    pub fn new(buf: &'a mut Vec<u8>, size: (u32, u32), file: Option<&'a Path>) -> Self {
         Self::with_merging(buf, size, file, true)
     }
 
     /// The document plotters' `SVGBackend` writes, byte for byte: no strokes merged.
     pub fn plotters_document(
-        buf: &'a mut String,
+        buf: &'a mut Vec<u8>,
         size: (u32, u32),
         file: Option<&'a Path>,
     ) -> Self {
@@ -76,7 +76,7 @@ impl<'a> SvgWriter<'a> {
     }
 
     fn with_merging(
-        buf: &'a mut String,
+        buf: &'a mut Vec<u8>,
         size: (u32, u32),
         file: Option<&'a Path>,
         merge_strokes: bool,
@@ -93,53 +93,55 @@ impl<'a> SvgWriter<'a> {
             open_stroke: None,
             points: Vec::new(),
         };
-        w.buf.push_str("<svg width=\"");
+        w.buf.extend_from_slice(b"<svg width=\"");
         w.int(size.0 as i64);
-        w.buf.push_str("\" height=\"");
+        w.buf.extend_from_slice(b"\" height=\"");
         w.int(size.1 as i64);
-        w.buf.push_str("\" viewBox=\"0 0 ");
+        w.buf.extend_from_slice(b"\" viewBox=\"0 0 ");
         w.int(size.0 as i64);
-        w.buf.push(' ');
+        w.buf.push(b' ');
         w.int(size.1 as i64);
-        w.buf.push_str("\" xmlns=\"http://www.w3.org/2000/svg\">\n");
+        w.buf
+            .extend_from_slice(b"\" xmlns=\"http://www.w3.org/2000/svg\">\n");
         w
     }
 
+    #[inline]
     fn int(&mut self, v: i64) {
-        self.buf.push_str(itoa::Buffer::new().format(v));
+        push_int(self.buf, v);
     }
 
     /// ` key="v"` for an integer.
     fn attr_int(&mut self, key: &str, v: i64) {
-        self.buf.push(' ');
-        self.buf.push_str(key);
-        self.buf.push_str("=\"");
+        self.buf.push(b' ');
+        self.buf.extend_from_slice(key.as_bytes());
+        self.buf.extend_from_slice(b"=\"");
         self.int(v);
-        self.buf.push('"');
+        self.buf.push(b'"');
     }
 
     /// ` key="value"`, the value escaped as plotters does.
     fn attr(&mut self, key: &str, value: &str) {
-        self.buf.push(' ');
-        self.buf.push_str(key);
-        self.buf.push_str("=\"");
+        self.buf.push(b' ');
+        self.buf.extend_from_slice(key.as_bytes());
+        self.buf.extend_from_slice(b"=\"");
         escape_into(self.buf, value);
-        self.buf.push('"');
+        self.buf.push(b'"');
     }
 
     fn opacity(&mut self, color: BackendColor) {
         let text = self.opacity.get(color.alpha);
-        self.buf.push_str(" opacity=\"");
-        self.buf.push_str(text);
-        self.buf.push('"');
+        self.buf.extend_from_slice(b" opacity=\"");
+        self.buf.extend_from_slice(text.as_bytes());
+        self.buf.push(b'"');
     }
 
     fn color(&mut self, key: &str, color: BackendColor) {
-        self.buf.push(' ');
-        self.buf.push_str(key);
-        self.buf.push_str("=\"");
+        self.buf.push(b' ');
+        self.buf.extend_from_slice(key.as_bytes());
+        self.buf.extend_from_slice(b"=\"");
         push_hex(self.buf, color);
-        self.buf.push('"');
+        self.buf.push(b'"');
     }
 
     /// Appends `points` as a subpath of the open `<path>` of opaque strokes of `color` and
@@ -158,19 +160,32 @@ impl<'a> SvgWriter<'a> {
         let key = (color.rgb, width);
         if self.open_stroke != Some(key) {
             self.close_stroke();
-            self.buf.push_str("<path fill=\"none\"");
+            self.buf.extend_from_slice(b"<path fill=\"none\"");
             self.color("stroke", color);
             self.attr_int("stroke-width", width as i64);
-            self.buf.push_str(" d=\"");
+            self.buf.extend_from_slice(b" d=\"");
             self.open_stroke = Some(key);
         }
-        let mut command = 'M';
+        // `M x y`, then `V y` or `H x` for each segment (all are vertical or horizontal).
+        let mut last: Option<BackendCoord> = None;
         for &(x, y) in points {
-            self.buf.push(command);
-            self.int(x as i64);
-            self.buf.push(' ');
-            self.int(y as i64);
-            command = 'L';
+            match last {
+                None => {
+                    self.buf.push(b'M');
+                    self.int(x as i64);
+                    self.buf.push(b' ');
+                    self.int(y as i64);
+                }
+                Some((x_last, _)) if x_last == x => {
+                    self.buf.push(b'V');
+                    self.int(y as i64);
+                }
+                Some(_) => {
+                    self.buf.push(b'H');
+                    self.int(x as i64);
+                }
+            }
+            last = Some((x, y));
         }
         true
     }
@@ -178,25 +193,25 @@ impl<'a> SvgWriter<'a> {
     /// Ends the open `<path>` of merged strokes, if one is: before any other element.
     fn close_stroke(&mut self) {
         if self.open_stroke.take().is_some() {
-            self.buf.push_str("\"/>\n");
+            self.buf.extend_from_slice(b"\"/>\n");
         }
     }
 
     /// ` points="x,y x,y "` (plotters' trailing space kept).
     fn points(&mut self, path: impl IntoIterator<Item = BackendCoord>) {
-        self.buf.push_str(" points=\"");
+        self.buf.extend_from_slice(b" points=\"");
         for (x, y) in path {
             self.int(x as i64);
-            self.buf.push(',');
+            self.buf.push(b',');
             self.int(y as i64);
-            self.buf.push(' ');
+            self.buf.push(b' ');
         }
-        self.buf.push('"');
+        self.buf.push(b'"');
     }
 }
 
 /// `#RRGGBB`, upper-case hex.
-fn push_hex(buf: &mut String, color: BackendColor) {
+fn push_hex(buf: &mut Vec<u8>, color: BackendColor) {
     const HEX: &[u8; 16] = b"0123456789ABCDEF";
     let (r, g, b) = color.rgb;
     let mut text = [b'#'; 7];
@@ -204,27 +219,46 @@ fn push_hex(buf: &mut String, color: BackendColor) {
         text[1 + 2 * k] = HEX[(v >> 4) as usize];
         text[2 + 2 * k] = HEX[(v & 15) as usize];
     }
-    // Seven ASCII bytes, pushed at once.
-    buf.push_str(std::str::from_utf8(&text).unwrap_or("#000000"));
+    buf.extend_from_slice(&text);
 }
 
 /// plotters' escaping of text and attribute values (`< > & " '`); a value without any of them
 /// is pushed whole.
-fn escape_into(buf: &mut String, value: &str) {
+/// Byte by byte: the five are ASCII, and no byte of a multi-byte UTF-8 sequence is.
+fn escape_into(buf: &mut Vec<u8>, value: &str) {
     let special = |b: u8| matches!(b, b'<' | b'>' | b'&' | b'"' | b'\'');
     if !value.bytes().any(special) {
-        buf.push_str(value);
+        buf.extend_from_slice(value.as_bytes());
         return;
     }
-    for c in value.chars() {
-        match c {
-            '<' => buf.push_str("&lt;"),
-            '>' => buf.push_str("&gt;"),
-            '&' => buf.push_str("&amp;"),
-            '"' => buf.push_str("&quot;"),
-            '\'' => buf.push_str("&apos;"),
+    for b in value.bytes() {
+        match b {
+            b'<' => buf.extend_from_slice(b"&lt;"),
+            b'>' => buf.extend_from_slice(b"&gt;"),
+            b'&' => buf.extend_from_slice(b"&amp;"),
+            b'"' => buf.extend_from_slice(b"&quot;"),
+            b'\'' => buf.extend_from_slice(b"&apos;"),
             other => buf.push(other),
         }
+    }
+}
+
+/// The decimal text of `v`. The pixel coordinates are 0..10 000: their (up to) four digits
+/// are written as one 4-byte word and the unused bytes cut off again, with no copy of a
+/// variable length (a call to memcpy per number cost more than the digits); other numbers
+/// through itoa.
+#[inline]
+fn push_int(buf: &mut Vec<u8>, v: i64) {
+    if (0..10_000).contains(&v) {
+        let n = v as u32;
+        let digits = [n / 1000, n / 100 % 10, n / 10 % 10, n % 10].map(|d| b'0' + d as u8);
+        let len = 1 + usize::from(n >= 10) + usize::from(n >= 100) + usize::from(n >= 1000);
+        // The last `len` digits first, then the bytes past them dropped.
+        let word = u32::from_be_bytes(digits) << (8 * (4 - len));
+        buf.extend_from_slice(&word.to_be_bytes());
+        buf.truncate(buf.len() - (4 - len));
+    } else {
+        buf.extend_from_slice(itoa::Buffer::new().format(v).as_bytes());
     }
 }
 
@@ -242,11 +276,10 @@ impl DrawingBackend for SvgWriter<'_> {
     fn present(&mut self) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
         self.close_stroke();
         if self.open {
-            self.buf.push_str("</svg>\n");
+            self.buf.extend_from_slice(b"</svg>\n");
             self.open = false;
             if let Some(path) = self.file {
-                std::fs::write(path, self.buf.as_bytes())
-                    .map_err(DrawingErrorKind::DrawingError)?;
+                std::fs::write(path, &self.buf[..]).map_err(DrawingErrorKind::DrawingError)?;
             }
         }
         Ok(())
@@ -261,14 +294,14 @@ impl DrawingBackend for SvgWriter<'_> {
             return Ok(());
         }
         self.close_stroke();
-        self.buf.push_str("<rect");
+        self.buf.extend_from_slice(b"<rect");
         self.attr_int("x", point.0 as i64);
         self.attr_int("y", point.1 as i64);
         self.buf
-            .push_str(" width=\"1\" height=\"1\" stroke=\"none\"");
+            .extend_from_slice(b" width=\"1\" height=\"1\" stroke=\"none\"");
         self.opacity(color);
         self.color("fill", color);
-        self.buf.push_str("/>\n");
+        self.buf.extend_from_slice(b"/>\n");
         Ok(())
     }
 
@@ -283,7 +316,7 @@ impl DrawingBackend for SvgWriter<'_> {
             return Ok(());
         }
         self.close_stroke();
-        self.buf.push_str("<line");
+        self.buf.extend_from_slice(b"<line");
         self.opacity(color);
         self.color("stroke", color);
         self.attr_int("stroke-width", style.stroke_width() as i64);
@@ -291,7 +324,7 @@ impl DrawingBackend for SvgWriter<'_> {
         self.attr_int("y1", from.1 as i64);
         self.attr_int("x2", to.0 as i64);
         self.attr_int("y2", to.1 as i64);
-        self.buf.push_str("/>\n");
+        self.buf.extend_from_slice(b"/>\n");
         Ok(())
     }
 
@@ -307,7 +340,7 @@ impl DrawingBackend for SvgWriter<'_> {
             return Ok(());
         }
         self.close_stroke();
-        self.buf.push_str("<rect");
+        self.buf.extend_from_slice(b"<rect");
         self.attr_int("x", upper_left.0 as i64);
         self.attr_int("y", upper_left.1 as i64);
         self.attr_int("width", bottom_right.0 as i64 - upper_left.0 as i64);
@@ -315,12 +348,12 @@ impl DrawingBackend for SvgWriter<'_> {
         self.opacity(color);
         if fill {
             self.color("fill", color);
-            self.buf.push_str(" stroke=\"none\"");
+            self.buf.extend_from_slice(b" stroke=\"none\"");
         } else {
-            self.buf.push_str(" fill=\"none\"");
+            self.buf.extend_from_slice(b" fill=\"none\"");
             self.color("stroke", color);
         }
-        self.buf.push_str("/>\n");
+        self.buf.extend_from_slice(b"/>\n");
         Ok(())
     }
 
@@ -341,12 +374,12 @@ impl DrawingBackend for SvgWriter<'_> {
         let merged = self.merged_stroke(color, style.stroke_width(), &points);
         if !merged {
             self.close_stroke();
-            self.buf.push_str("<polyline fill=\"none\"");
+            self.buf.extend_from_slice(b"<polyline fill=\"none\"");
             self.opacity(color);
             self.color("stroke", color);
             self.attr_int("stroke-width", style.stroke_width() as i64);
             self.points(points.iter().copied());
-            self.buf.push_str("/>\n");
+            self.buf.extend_from_slice(b"/>\n");
         }
         self.points = points;
         Ok(())
@@ -362,11 +395,11 @@ impl DrawingBackend for SvgWriter<'_> {
             return Ok(());
         }
         self.close_stroke();
-        self.buf.push_str("<polygon");
+        self.buf.extend_from_slice(b"<polygon");
         self.opacity(color);
         self.color("fill", color);
         self.points(path);
-        self.buf.push_str("/>\n");
+        self.buf.extend_from_slice(b"/>\n");
         Ok(())
     }
 
@@ -382,20 +415,20 @@ impl DrawingBackend for SvgWriter<'_> {
             return Ok(());
         }
         self.close_stroke();
-        self.buf.push_str("<circle");
+        self.buf.extend_from_slice(b"<circle");
         self.attr_int("cx", center.0 as i64);
         self.attr_int("cy", center.1 as i64);
         self.attr_int("r", radius as i64);
         self.opacity(color);
         if fill {
             self.color("fill", color);
-            self.buf.push_str(" stroke=\"none\"");
+            self.buf.extend_from_slice(b" stroke=\"none\"");
         } else {
-            self.buf.push_str(" fill=\"none\"");
+            self.buf.extend_from_slice(b" fill=\"none\"");
             self.color("stroke", color);
         }
         self.attr_int("stroke-width", style.stroke_width() as i64);
-        self.buf.push_str("/>\n");
+        self.buf.extend_from_slice(b"/>\n");
         Ok(())
     }
 
@@ -412,29 +445,29 @@ impl DrawingBackend for SvgWriter<'_> {
         self.close_stroke();
         let (x0, y0) = pos;
         let anchor = style.anchor();
-        self.buf.push_str("<text");
+        self.buf.extend_from_slice(b"<text");
         self.attr_int("x", x0 as i64);
         self.attr_int("y", y0 as i64);
-        self.buf.push_str(match anchor.v_pos {
-            VPos::Top => " dy=\"0.76em\"",
-            VPos::Center => " dy=\"0.5ex\"",
-            VPos::Bottom => " dy=\"-0.5ex\"",
+        self.buf.extend_from_slice(match anchor.v_pos {
+            VPos::Top => b" dy=\"0.76em\"".as_slice(),
+            VPos::Center => b" dy=\"0.5ex\"",
+            VPos::Bottom => b" dy=\"-0.5ex\"",
         });
-        self.buf.push_str(match anchor.h_pos {
-            HPos::Left => " text-anchor=\"start\"",
-            HPos::Right => " text-anchor=\"end\"",
-            HPos::Center => " text-anchor=\"middle\"",
+        self.buf.extend_from_slice(match anchor.h_pos {
+            HPos::Left => b" text-anchor=\"start\"".as_slice(),
+            HPos::Right => b" text-anchor=\"end\"",
+            HPos::Center => b" text-anchor=\"middle\"",
         });
         self.attr("font-family", style.family().as_str());
         let size = self.font_size.get(style.size() / 1.24);
-        self.buf.push_str(" font-size=\"");
-        self.buf.push_str(size);
-        self.buf.push('"');
+        self.buf.extend_from_slice(b" font-size=\"");
+        self.buf.extend_from_slice(size.as_bytes());
+        self.buf.push(b'"');
         self.opacity(color);
         self.color("fill", color);
         match style.style() {
             FontStyle::Normal => {}
-            FontStyle::Bold => self.buf.push_str(" font-weight=\"bold\""),
+            FontStyle::Bold => self.buf.extend_from_slice(b" font-weight=\"bold\""),
             other => self.attr("font-style", other.as_str()),
         }
         let degrees = match style.transform() {
@@ -444,17 +477,17 @@ impl DrawingBackend for SvgWriter<'_> {
             FontTransform::None => None,
         };
         if let Some(d) = degrees {
-            self.buf.push_str(" transform=\"rotate(");
+            self.buf.extend_from_slice(b" transform=\"rotate(");
             self.int(d);
-            self.buf.push_str(", ");
+            self.buf.extend_from_slice(b", ");
             self.int(x0 as i64);
-            self.buf.push_str(", ");
+            self.buf.extend_from_slice(b", ");
             self.int(y0 as i64);
-            self.buf.push_str(")\"");
+            self.buf.extend_from_slice(b")\"");
         }
-        self.buf.push_str(">\n");
+        self.buf.extend_from_slice(b">\n");
         escape_into(self.buf, text);
-        self.buf.push_str("\n</text>\n");
+        self.buf.extend_from_slice(b"\n</text>\n");
         Ok(())
     }
 }
@@ -465,14 +498,39 @@ mod tests {
 
     #[test]
     fn escaping_is_plotters_and_numbers_are_display() {
-        let mut s = String::new();
-        escape_into(&mut s, "a<b & 'c' \"d\">");
-        assert_eq!(s, "a&lt;b &amp; &apos;c&apos; &quot;d&quot;&gt;");
+        let mut s = Vec::new();
+        escape_into(&mut s, "a<b & 'c' \"d\" ‖é‖>");
+        assert_eq!(
+            s,
+            "a&lt;b &amp; &apos;c&apos; &quot;d&quot; ‖é‖&gt;".as_bytes()
+        );
+        const VALUES: [i64; 13] = [
+            0,
+            7,
+            -7,
+            10,
+            99,
+            100,
+            999,
+            1000,
+            9999,
+            10_000,
+            -100,
+            i64::MAX,
+            i64::MIN,
+        ];
+        let mut ints = Vec::new();
+        for v in VALUES {
+            push_int(&mut ints, v);
+            ints.push(b' ');
+        }
+        let expected: String = VALUES.iter().map(|v| format!("{v} ")).collect();
+        assert_eq!(ints, expected.as_bytes());
         let mut r = Repeated::default();
         assert_eq!(r.get(1.0), "1");
         assert_eq!(r.get(0.85), "0.85");
         assert_eq!(r.get(13.0 / 1.24), format!("{}", 13.0 / 1.24));
-        let mut hex = String::new();
+        let mut hex = Vec::new();
         push_hex(
             &mut hex,
             BackendColor {
@@ -480,6 +538,6 @@ mod tests {
                 rgb: (0, 114, 178),
             },
         );
-        assert_eq!(hex, "#0072B2");
+        assert_eq!(hex, b"#0072B2");
     }
 }

@@ -22,18 +22,20 @@ macro_rules! compare {
             $draw.unwrap();
             $root.present().unwrap();
         }
-        let mut ours = String::new();
+        let mut ours = Vec::new();
         {
             let $root = SvgWriter::plotters_document(&mut ours, size, None).into_drawing_area();
             $draw.unwrap();
             $root.present().unwrap();
         }
-        let mut merged = String::new();
+        let ours = String::from_utf8(ours).unwrap();
+        let mut merged = Vec::new();
         {
             let $root = SvgWriter::new(&mut merged, size, None).into_drawing_area();
             $draw.unwrap();
             $root.present().unwrap();
         }
+        let merged = String::from_utf8(merged).unwrap();
         assert!(theirs.len() > 1000, "a drawing of {} bytes", theirs.len());
         assert_same_strokes(&theirs, &merged);
         if theirs != ours {
@@ -79,16 +81,26 @@ fn items(svg: &str) -> Vec<Item<'_>> {
                 attr(line, "stroke").unwrap(),
                 int(attr(line, "stroke-width").unwrap()),
             );
-            for sub in attr(line, "d").unwrap().split('M').skip(1) {
-                let points = sub
-                    .split('L')
-                    .map(|p| {
-                        let (x, y) = p.split_once(' ').unwrap();
-                        (int(x), int(y))
-                    })
-                    .collect();
-                out.push(Item::Stroke(color, width, points));
+            // `M x y` starts a subpath, `V y` and `H x` continue it.
+            let d = attr(line, "d").unwrap();
+            let mut commands = d.match_indices(['M', 'V', 'H']).peekable();
+            let mut points: Vec<(i64, i64)> = Vec::new();
+            while let Some((i, c)) = commands.next() {
+                let end = commands.peek().map_or(d.len(), |&(j, _)| j);
+                let args = &d[i + 1..end];
+                match c {
+                    "M" => {
+                        if !points.is_empty() {
+                            out.push(Item::Stroke(color, width, std::mem::take(&mut points)));
+                        }
+                        let (x, y) = args.split_once(' ').unwrap();
+                        points.push((int(x), int(y)));
+                    }
+                    "V" => points.push((points.last().unwrap().0, int(args))),
+                    _ => points.push((int(args), points.last().unwrap().1)),
+                }
             }
+            out.push(Item::Stroke(color, width, points));
         } else if line.starts_with("<line ") && opaque {
             let v = |n| int(attr(line, n).unwrap());
             let points = vec![(v("x1"), v("y1")), (v("x2"), v("y2"))];
@@ -280,7 +292,7 @@ fn ints(svg: &str, tag: &str, names: &[&str]) -> Vec<i64> {
 #[test]
 fn coordinates_read_back_are_those_drawn() {
     use plotters_backend::DrawingBackend;
-    let mut text = String::new();
+    let mut text = Vec::new();
     {
         // The backend itself: a drawing area would clip to the canvas first.
         let mut svg = SvgWriter::plotters_document(&mut text, (640, 480), None);
@@ -293,6 +305,7 @@ fn coordinates_read_back_are_those_drawn() {
             .unwrap();
         svg.present().unwrap();
     }
+    let text = String::from_utf8(text).unwrap();
     assert!(text.starts_with(
         "<svg width=\"640\" height=\"480\" viewBox=\"0 0 640 480\" xmlns=\"http://www.w3.org/2000/svg\">\n"
     ));

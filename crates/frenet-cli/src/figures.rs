@@ -1,6 +1,7 @@
 //! The run's figures, the analogues of the paper's Figs. 6–11, built from the recorded series.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use crate::joint_groups::JointAxes;
 use crate::table::Table;
@@ -22,6 +23,11 @@ pub struct RunSeries<'a> {
 
 fn col(rec: &Table, name: &str) -> Vec<f64> {
     rec.col(name)
+}
+
+/// A column for a series: shared with the table, not copied (empty if missing, as `col`).
+fn shared(rec: &Table, name: &str) -> Arc<[f64]> {
+    rec.shared(name).unwrap_or_else(|| Arc::from([]))
 }
 
 /// " (not in: B, C)" naming the runs that lack every one of `names` (a log without torques),
@@ -64,8 +70,8 @@ fn joint_panels(
                     } else {
                         r.label.to_string()
                     },
-                    x: col(r.rec, "t"),
-                    y: col(r.rec, &format!("{prefix}{}", i + 1)),
+                    x: shared(r.rec, "t"),
+                    y: shared(r.rec, &format!("{prefix}{}", i + 1)),
                     style: r.style,
                     color: r.color,
                 })
@@ -190,7 +196,7 @@ pub fn write_all(
                     .filter(|r| r.rec.get(&format!("e_d{c}")).is_some())
                     .map(|r| Series {
                         label: format!("e_d{c} ({})", r.label),
-                        x: col(r.rec, "t"),
+                        x: shared(r.rec, "t"),
                         y: col(r.rec, &format!("e_d{c}"))
                             .into_iter()
                             .map(|v| v * 1e3)
@@ -336,8 +342,8 @@ pub fn write_all(
                     any_drawn = true;
                     p.series.push(Series {
                         label: format!("applied{who} ({note})"),
-                        x: col(r.rec, "t"),
-                        y: col(r.rec, &format!("u_applied{}", i + 1)),
+                        x: shared(r.rec, "t"),
+                        y: shared(r.rec, &format!("u_applied{}", i + 1)),
                         style: LineStyle::Dotted,
                         color: if r.color == 4 { 5 } else { 4 },
                     });
@@ -373,8 +379,8 @@ pub fn write_all(
             .filter(|r| r.rec.get(name).is_some())
             .map(|r| Series {
                 label: format!("{name} ({})", r.label),
-                x: col(r.rec, "t"),
-                y: col(r.rec, name),
+                x: shared(r.rec, "t"),
+                y: shared(r.rec, name),
                 style: r.style,
                 color: r.color,
             })
@@ -444,7 +450,7 @@ pub fn write_all(
     let deg_panel = |name: &str, title: &str| {
         let mut p = one(name, title, "[°]");
         for s in &mut p.series {
-            s.y.iter_mut().for_each(|v| *v = v.to_degrees());
+            s.y = s.y.iter().map(|v| v.to_degrees()).collect();
         }
         p
     };

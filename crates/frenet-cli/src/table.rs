@@ -2,6 +2,7 @@
 //! series, or their resampling.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use anyhow::{Context, bail};
 
@@ -9,24 +10,18 @@ use anyhow::{Context, bail};
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Table {
     pub names: Vec<String>,
-    pub cols: Vec<Vec<f64>>,
+    /// Shared with the figures' series (no copy per series drawn).
+    pub cols: Vec<Arc<[f64]>>,
 }
 
 impl Table {
     /// The recorded time series of a run.
     pub fn from_recorder(rec: &frenet_sim::recorder::Recorder) -> Table {
         let names = rec.names().to_vec();
-        // Row by row: the recorder's rows are read once, in order (a column at a time strides
-        // through all of them for each column).
-        let mut cols: Vec<Vec<f64>> = names
-            .iter()
-            .map(|_| Vec::with_capacity(rec.rows()))
+        // A column at a time, gathered from the rows straight into its shared allocation.
+        let cols = (0..names.len())
+            .map(|j| rec.column(j).collect::<Arc<[f64]>>())
             .collect();
-        for row in rec.data.chunks_exact(rec.width) {
-            for (col, &v) in cols.iter_mut().zip(row) {
-                col.push(v);
-            }
-        }
         Table { names, cols }
     }
 
@@ -86,7 +81,10 @@ impl Table {
                 cols[j].push(v);
             }
         }
-        Ok(Table { names, cols })
+        Ok(Table {
+            names,
+            cols: cols.into_iter().map(Arc::from).collect(),
+        })
     }
 
     /// Reads a time series written as Parquet (`[output] format = "parquet"`): flat DOUBLE
@@ -106,23 +104,34 @@ impl Table {
                 );
             }
         }
-        Ok(Table { names, cols })
+        Ok(Table {
+            names,
+            cols: cols.into_iter().map(Arc::from).collect(),
+        })
     }
 
     pub fn get(&self, name: &str) -> Option<&[f64]> {
         self.names
             .iter()
             .position(|n| n == name)
-            .map(|j| self.cols[j].as_slice())
+            .map(|j| &*self.cols[j])
+    }
+
+    /// The column `name`, shared (not copied).
+    pub fn shared(&self, name: &str) -> Option<Arc<[f64]>> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|j| Arc::clone(&self.cols[j]))
     }
 
     pub fn rows(&self) -> usize {
-        self.cols.first().map_or(0, Vec::len)
+        self.cols.first().map_or(0, |c| c.len())
     }
 
     pub fn push(&mut self, name: impl Into<String>, values: Vec<f64>) {
         self.names.push(name.into());
-        self.cols.push(values);
+        self.cols.push(values.into());
     }
 
     /// The number of joints: the longest run of columns q1, q2, … present.

@@ -1,6 +1,7 @@
 //! Stacked panels of time series sharing the time axis.
 
 use std::path::Path;
+use std::sync::Arc;
 
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
@@ -70,8 +71,9 @@ pub(crate) fn legend_segments(style: LineStyle) -> [[(i32, i32); 2]; 3] {
 #[derive(Clone, Debug)]
 pub struct Series {
     pub label: String,
-    pub x: Vec<f64>,
-    pub y: Vec<f64>,
+    /// Shared, not copied, by the series that draw the same column (the time of every panel).
+    pub x: Arc<[f64]>,
+    pub y: Arc<[f64]>,
     pub style: LineStyle,
     /// Index into the palette.
     pub color: usize,
@@ -205,7 +207,7 @@ impl Figure {
             let mut lo = f64::INFINITY;
             let mut hi = f64::NEG_INFINITY;
             for s in self.panels.iter().flat_map(|p| &p.series) {
-                for &x in &s.x {
+                for &x in s.x.iter() {
                     lo = lo.min(x);
                     hi = hi.max(x);
                 }
@@ -235,7 +237,7 @@ impl Figure {
             let mut lo = f64::INFINITY;
             let mut hi = f64::NEG_INFINITY;
             for s in &panel.series {
-                for (&x, &y) in s.x.iter().zip(&s.y) {
+                for (&x, &y) in s.x.iter().zip(s.y.iter()) {
                     if x >= x0 && x <= x1 && y.is_finite() {
                         lo = lo.min(y);
                         hi = hi.max(y);
@@ -296,16 +298,17 @@ impl Figure {
                     fresh = columns_of(pairs(), x0, x1, width);
                     &fresh
                 };
-                let bars: Vec<(usize, f64, f64, f64)> = columns
-                    .iter()
-                    .filter(|c| c.index % (dash + gap) < dash)
-                    .filter_map(|c| {
-                        let pad = (min_h - (c.hi - c.lo)).max(0.0) / 2.0;
-                        let (lo, hi) = ((c.lo - pad).max(y0), (c.hi + pad).min(y1));
-                        let xa = x0 + c.index as f64 * dx;
-                        (lo <= hi).then_some((c.index, xa, lo, hi))
-                    })
-                    .collect();
+                // A column's bar: its index, left edge and vertical extent, or None where the
+                // dash leaves a gap or the extent lies outside the plot.
+                let bar = |c: &Column| {
+                    if c.index % (dash + gap) >= dash {
+                        return None;
+                    }
+                    let pad = (min_h - (c.hi - c.lo)).max(0.0) / 2.0;
+                    let (lo, hi) = ((c.lo - pad).max(y0), (c.hi + pad).min(y1));
+                    let xa = x0 + c.index as f64 * dx;
+                    (lo <= hi).then_some((c.index, xa, lo, hi))
+                };
                 if vector {
                     // SVG: each run of adjacent bars as one polygon, their union (adjacent
                     // columns overlap through the join), instead of an element per column.
@@ -314,41 +317,42 @@ impl Figure {
                     let plot_area = chart.plotting_area();
                     let map = PixelMap::new((x0, x1), (y0, y1), &plot_area.get_pixel_range());
                     let pixels = plot_area.strip_coord_spec();
-                    // A bar's pixel columns and rows, then the outline of each run without
-                    // the vertices that do not change it (duplicates, points on a straight
-                    // edge: a flat stretch of columns is two vertices, not two per column).
-                    let px: Vec<(i32, i32, i32, i32)> = bars
-                        .iter()
-                        .map(|&(_, xa, lo, hi)| {
-                            (
-                                map.column(xa),
-                                map.column(xa + dx),
-                                map.row(hi),
-                                map.row(lo),
-                            )
-                        })
-                        .collect();
+                    // In one pass over the columns: a bar's pixel columns and rows, the top
+                    // edge of its run pushed as it comes, without the vertices that do not
+                    // change the outline (duplicates, points on a straight edge: a flat
+                    // stretch of columns is two vertices, not two per column), the bottom
+                    // edge kept and pushed backwards when the run ends.
                     let mut vertices: Vec<(i32, i32)> = Vec::new();
-                    let mut start = 0;
-                    for run in bars.chunk_by(|a, b| b.0 == a.0 + 1) {
-                        let cols = &px[start..start + run.len()];
-                        start += run.len();
-                        vertices.clear();
-                        for &(l, r, top, _) in cols {
-                            push_vertex(&mut vertices, (l, top));
-                            push_vertex(&mut vertices, (r, top));
+                    let mut bottom: Vec<(i32, i32, i32)> = Vec::new();
+                    let mut last: Option<usize> = None;
+                    let close = |vertices: &mut Vec<(i32, i32)>,
+                                     bottom: &mut Vec<(i32, i32, i32)>|
+                     -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+                        for &(l, r, b) in bottom.iter().rev() {
+                            push_vertex(vertices, (r, b));
+                            push_vertex(vertices, (l, b));
                         }
-                        for &(l, r, _, bottom) in cols.iter().rev() {
-                            push_vertex(&mut vertices, (r, bottom));
-                            push_vertex(&mut vertices, (l, bottom));
+                        bottom.clear();
+                        pixels.draw(&Polygon::new(std::mem::take(vertices), color.filled()))
+                    };
+                    for (index, xa, lo, hi) in columns.iter().filter_map(bar) {
+                        if last.is_some_and(|k| index != k + 1) {
+                            close(&mut vertices, &mut bottom)?;
                         }
-                        pixels
-                            .draw(&Polygon::new(std::mem::take(&mut vertices), color.filled()))?;
+                        last = Some(index);
+                        let (l, r) = (map.column(xa), map.column(xa + dx));
+                        let top = map.row(hi);
+                        push_vertex(&mut vertices, (l, top));
+                        push_vertex(&mut vertices, (r, top));
+                        bottom.push((l, r, map.row(lo)));
+                    }
+                    if last.is_some() {
+                        close(&mut vertices, &mut bottom)?;
                     }
                     // The series' entry for the legend.
                     chart.draw_series(std::iter::empty::<Polygon<(f64, f64)>>())?
                 } else {
-                    chart.draw_series(bars.into_iter().map(|(_, xa, lo, hi)| {
+                    chart.draw_series(columns.iter().filter_map(bar).map(|(_, xa, lo, hi)| {
                         Rectangle::new([(xa, lo), (xa + dx, hi)], color.filled())
                     }))?
                 }
@@ -480,7 +484,7 @@ fn placement(
     let mut under_legend = [0_usize; 4];
     let mut under_label = vec![0_usize; labels.len()];
     for s in &panel.series {
-        for (&x, &y) in s.x.iter().zip(&s.y) {
+        for (&x, &y) in s.x.iter().zip(s.y.iter()) {
             let p = unit(x, y);
             // Four fixed boxes: unrolled, without a branch per test.
             for c in 0..4 {

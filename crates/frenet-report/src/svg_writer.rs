@@ -1,5 +1,5 @@
 //! A plotters backend writing the SVG document that plotters' own `SVGBackend` (plotters-svg
-//! 0.3.7) writes, byte for byte, into one buffer without `core::fmt`: small integers as one word,
+//! 0.3.7) writes, byte for byte, into one buffer without `core::fmt`: small integers from a table,
 //! colours from a table, an opacity or font size formatted once and reused while it repeats,
 //! attribute values pushed whole when they need no escaping. plotters' backend formatted every
 //! number with `format!` into a fresh `String` and escaped every value char by char: ~180 M
@@ -243,22 +243,30 @@ fn escape_into(buf: &mut Vec<u8>, value: &str) {
     }
 }
 
-/// The decimal text of `v`. The pixel coordinates are 0..10 000: their (up to) four digits
-/// are written as one 4-byte word and the unused bytes cut off again, with no copy of a
-/// variable length (a call to memcpy per number cost more than the digits); other numbers
-/// through itoa.
-#[inline]
+/// The decimal text of `v`. The pixel coordinates are 0..10 000: written from a table of
+/// digit pairs in copies of a fixed length, with no call to memcpy for a variable length
+/// (which cost more than the digits); other numbers through itoa.
+#[inline(always)]
 fn push_int(buf: &mut Vec<u8>, v: i64) {
-    if (0..10_000).contains(&v) {
-        let n = v as u32;
-        let digits = [n / 1000, n / 100 % 10, n / 10 % 10, n % 10].map(|d| b'0' + d as u8);
-        let len = 1 + usize::from(n >= 10) + usize::from(n >= 100) + usize::from(n >= 1000);
-        // The last `len` digits first, then the bytes past them dropped.
-        let word = u32::from_be_bytes(digits) << (8 * (4 - len));
-        buf.extend_from_slice(&word.to_be_bytes());
-        buf.truncate(buf.len() - (4 - len));
-    } else {
-        buf.extend_from_slice(itoa::Buffer::new().format(v).as_bytes());
+    /// "00" to "99".
+    const PAIRS: &[u8; 200] = b"0001020304050607080910111213141516171819\
+        2021222324252627282930313233343536373839\
+        4041424344454647484950515253545556575859\
+        6061626364656667686970717273747576777879\
+        8081828384858687888990919293949596979899";
+    let pair = |n: usize| -> &[u8; 2] { PAIRS[2 * n..].first_chunk().unwrap_or(b"00") };
+    match v {
+        0..10 => buf.push(b'0' + v as u8),
+        10..100 => buf.extend_from_slice(pair(v as usize)),
+        100..1000 => {
+            buf.push(b'0' + (v / 100) as u8);
+            buf.extend_from_slice(pair((v % 100) as usize));
+        }
+        1000..10_000 => {
+            buf.extend_from_slice(pair((v / 100) as usize));
+            buf.extend_from_slice(pair((v % 100) as usize));
+        }
+        _ => buf.extend_from_slice(itoa::Buffer::new().format(v).as_bytes()),
     }
 }
 

@@ -30,8 +30,8 @@ fn figure(style: LineStyle, y_range: Option<(f64, f64)>) -> Figure {
             y_label: "[m]".into(),
             series: vec![Series {
                 label: "e_d1".into(),
-                x,
-                y,
+                x: x.into(),
+                y: y.into(),
                 style,
                 color: 0,
             }],

@@ -119,8 +119,8 @@ fn a_one_sample_spike_is_drawn_at_its_height() {
             y_label: "[1]".into(),
             series: vec![Series {
                 label: "y".into(),
-                x,
-                y,
+                x: x.into(),
+                y: y.into(),
                 style: LineStyle::Solid,
                 color: 0,
             }],

@@ -12,7 +12,7 @@ fn figure(markers: Vec<Marker>) -> Figure {
         series: vec![Series {
             label: "y".into(),
             y: x.iter().map(|t| (k as f64 + 1.0) * t.sin()).collect(),
-            x: x.clone(),
+            x: x.clone().into(),
             style: LineStyle::Solid,
             color: 0,
         }],

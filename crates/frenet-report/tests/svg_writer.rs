@@ -148,7 +148,7 @@ fn figure() -> Figure {
     let x: Vec<f64> = (0..3001).map(|i| i as f64 * 1e-3).collect();
     let dense = |k: f64, style| Series {
         label: format!("e_q_dot{k} <&'\">"),
-        x: x.clone(),
+        x: x.clone().into(),
         y: x.iter()
             .map(|t| (k * 7.0 * t).sin() * 1e-3 + 1e-4 * (97.0 * t).sin())
             .collect(),
@@ -176,7 +176,7 @@ fn figure() -> Figure {
                 y_label: "[m]".into(),
                 series: vec![Series {
                     label: "s".into(),
-                    x: sparse.clone(),
+                    x: sparse.clone().into(),
                     y: sparse.iter().map(|t| t * t).collect(),
                     style: LineStyle::Dotted,
                     color: 2,

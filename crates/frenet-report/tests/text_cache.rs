@@ -12,7 +12,7 @@ fn figure() -> Figure {
         y_label: "[rad/s]".into(),
         series: vec![Series {
             label: format!("e_q_dot{k}"),
-            x: x.clone(),
+            x: x.clone().into(),
             y: x.iter().map(|t| (k * t).sin() * 1e-3).collect(),
             style: LineStyle::Solid,
             color: k as usize,

@@ -192,7 +192,7 @@ pub fn view_data(runs: &[ViewRun], opts: &ViewOptions) -> Result<Value, ViewErro
             run.names
                 .iter()
                 .position(|c| c == name)
-                .map(|j| run.cols[j].as_slice())
+                .map(|j| &*run.cols[j])
         };
         let need = |name: &str, what: &str| {
             col(name).ok_or_else(|| bad(format!("no column '{name}' ({what})")))

@@ -27,7 +27,7 @@ pub struct ViewRun<'a> {
     pub urdf: Option<String>,
     /// Column names and values, equal lengths.
     pub names: &'a [String],
-    pub cols: &'a [Vec<f64>],
+    pub cols: &'a [std::sync::Arc<[f64]>],
     /// The desired path: its Serret–Frenet frame (T, N, B) is drawn at s(t) and the whole
     /// curve r(s) beside the recorded r.
     pub path: Option<&'a frenet_path::Path>,

@@ -86,6 +86,11 @@ fn columns(model: &Model, qs: &[Vec<f64>], dt: f64) -> (Vec<String>, Vec<Vec<f64
 }
 
 /// Every frame's t, q and p are the recorded row's; the embedded placements give p again.
+/// The columns as the CLI's table holds them.
+fn shared(cols: &[Vec<f64>]) -> Vec<std::sync::Arc<[f64]>> {
+    cols.iter().map(|c| c.as_slice().into()).collect()
+}
+
 fn check(run: &Value, names: &[String], cols: &[Vec<f64>], n: usize) -> usize {
     let col = |name: &str| &cols[names.iter().position(|c| c == name).unwrap()];
     let rows: Vec<usize> = run["rows"]
@@ -135,7 +140,7 @@ fn paper_case_frames_are_recorded_rows_and_the_embedded_model_gives_p() {
         model: scenario.model(),
         urdf: Model::builtin_urdf("kinova-gen3").map(str::to_string),
         names: &names,
-        cols: &cols,
+        cols: &shared(&cols),
         path: Some(scenario.built_path()),
         bands: vec![("E_norm".into(), 0.4)],
     };
@@ -187,7 +192,7 @@ fn random_chains_with_prismatic_joints() {
             model: &model,
             urdf: None,
             names: &names,
-            cols: &cols,
+            cols: &shared(&cols),
             path: None,
             bands: Vec::new(),
         };
@@ -216,7 +221,7 @@ fn urdf_visuals_are_embedded_on_their_links() {
         model: &model,
         urdf: Some(urdf.into()),
         names: &names,
-        cols: &cols,
+        cols: &shared(&cols),
         path: None,
         bands: Vec::new(),
     };
@@ -243,6 +248,7 @@ fn the_page_holds_the_data_and_no_label_ends_its_script() {
     let qs: Vec<Vec<f64>> = (0..5).map(|k| vec![k as f64 * 0.1; 3]).collect();
     let (names, cols) = columns(&model, &qs, 0.01);
     let label = "</script><script>alert(1)</script> {{script}}";
+    let cols = shared(&cols);
     let run = || ViewRun {
         label: label.into(),
         model: &model,
@@ -286,7 +292,7 @@ fn bad_columns_are_refused_with_the_run_and_the_column() {
         model: &model,
         urdf: None,
         names: &names,
-        cols: &cols,
+        cols: &shared(&cols),
         path: None,
         bands: Vec::new(),
     };

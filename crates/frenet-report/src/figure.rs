@@ -206,7 +206,13 @@ impl Figure {
         let (lo, mut hi) = self.x_range.unwrap_or_else(|| {
             let mut lo = f64::INFINITY;
             let mut hi = f64::NEG_INFINITY;
+            // The series of a run share one time column: each distinct column read once.
+            let mut last: Option<&Arc<[f64]>> = None;
             for s in self.panels.iter().flat_map(|p| &p.series) {
+                if last.is_some_and(|x| Arc::ptr_eq(x, &s.x)) {
+                    continue;
+                }
+                last = Some(&s.x);
                 for &x in s.x.iter() {
                     lo = lo.min(x);
                     hi = hi.max(x);
@@ -238,9 +244,10 @@ impl Figure {
             let mut hi = f64::NEG_INFINITY;
             for s in &panel.series {
                 for (&x, &y) in s.x.iter().zip(s.y.iter()) {
+                    // Plain comparisons: y is finite here (f64::min's NaN case costs more).
                     if x >= x0 && x <= x1 && y.is_finite() {
-                        lo = lo.min(y);
-                        hi = hi.max(y);
+                        lo = if y < lo { y } else { lo };
+                        hi = if y > hi { y } else { hi };
                     }
                 }
             }

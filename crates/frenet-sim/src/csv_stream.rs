@@ -2,7 +2,8 @@
 //! thread of their own, which formats and writes them, so the second core formats the first
 //! part of the file while the first one simulates (issue 17: the simulation runs on one core,
 //! and the CSV was the larger half of a `frenet run --no-plots`). The rows the thread has not
-//! been given when the run ends are formatted on rayon's workers and appended. The bytes are
+//! been given when the run ends are formatted on rayon's workers, a round of blocks at a time
+//! into reused buffers, and appended. The bytes are
 //! those of [`crate::output::write_timeseries_csv`].
 //!
 //! The run never waits for the thread: a block is handed over only when one of the
@@ -15,7 +16,7 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, sync_channel};
 use std::thread::JoinHandle;
 
-use crate::output::{RowFormat, TEXT_PER_VALUE, WriteError, format_rows_in_parts};
+use crate::output::{RowFormat, TEXT_PER_VALUE, WriteError};
 use crate::recorder::Recorder;
 
 /// Rows handed over at once at least (fewer wait for the next sample) ...
@@ -24,6 +25,8 @@ const MIN_BLOCK_ROWS: usize = 256;
 const MAX_BLOCK_ROWS: usize = 4096;
 /// Buffers in flight between the run and the writer thread.
 const BUFFERS: usize = 2;
+/// Rows of the rest formatted per rayon worker and round after the run ([`CsvStream::finish`]).
+const TAIL_BLOCK_ROWS: usize = 1024;
 
 /// A `timeseries.csv` being written: [`CsvStream::create`] before the run,
 /// [`crate::Simulation::run_streaming`] feeds it, [`CsvStream::finish`] completes the file.
@@ -156,14 +159,39 @@ impl CsvStream {
         let width = format.width;
         let rows = rec.data.len() / width;
         let rest = &rec.data[sent.min(rows) * width..rows * width];
-        // Formatted while the thread drains its queue.
-        let texts = format_rows_in_parts(rest, &format);
+        // A round at a time: a block per rayon worker formatted in parallel into buffers kept
+        // from round to round, then written in order. Fresh buffers for the whole rest cost a
+        // page fault per 4 KiB they grew into (with the recorder's, ~15 % of a `--no-plots`
+        // run under perf). The first round is formatted while the thread drains its queue.
+        let parts = rayon::current_num_threads().max(1);
+        let mut texts: Vec<Vec<u8>> = (0..parts)
+            .map(|_| Vec::with_capacity(TAIL_BLOCK_ROWS * width * TEXT_PER_VALUE))
+            .collect();
+        let mut rounds = rest.chunks(parts * TAIL_BLOCK_ROWS * width);
+        let format_round = |texts: &mut Vec<Vec<u8>>, round: &[f64]| {
+            use rayon::prelude::*;
+            texts
+                .par_iter_mut()
+                .zip(round.par_chunks(TAIL_BLOCK_ROWS * width))
+                .for_each(|(text, block)| {
+                    text.clear();
+                    format.format_rows(text, block);
+                });
+            round.len().div_ceil(TAIL_BLOCK_ROWS * width)
+        };
+        let mut filled = rounds.next().map_or(0, |r| format_round(&mut texts, r));
         let mut out = writer
             .join()
             .map_err(|_| err("the CSV writer thread panicked".into()))?
             .map_err(|e| err(e.to_string()))?;
-        for text in &texts {
-            out.write_all(text).map_err(|e| err(e.to_string()))?;
+        loop {
+            for text in &texts[..filled] {
+                out.write_all(text).map_err(|e| err(e.to_string()))?;
+            }
+            match rounds.next() {
+                Some(round) => filled = format_round(&mut texts, round),
+                None => break,
+            }
         }
         out.flush().map_err(|e| err(e.to_string()))?;
         Ok(self.path)
@@ -193,5 +221,40 @@ impl Active {
             Ok(()) => self.sent = end,
             Err(_) => self.dead = true,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rows_left_at_the_end_are_written_in_rounds_as_after_the_run() {
+        // Several rounds of blocks and a short last one, after a block streamed during "the run".
+        let rows = 5 * TAIL_BLOCK_ROWS + 17;
+        let mut rec = Recorder::new(1, &[], false, rows, true);
+        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        rec.data = (0..rec.width * rows)
+            .map(|_| {
+                x = x
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                let v = f64::from_bits(x >> 2 | (x & 1) << 63);
+                if v.is_finite() { v } else { 0.5 }
+            })
+            .collect();
+        let dir = std::env::temp_dir().join(format!("frenet-csv-rounds-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("timeseries.csv");
+        let mut stream = CsvStream::create(&path).unwrap();
+        stream.begin(rec.names());
+        stream.offer(&rec.data[..rec.width * 600]);
+        assert_eq!(stream.rows_streamed(), 600);
+        stream.finish(&rec).unwrap();
+        let mut expected = Vec::new();
+        crate::output::write_timeseries_csv(&mut expected, &rec).unwrap();
+        let written = std::fs::read(&path).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(written == expected, "the streamed file differs");
     }
 }

@@ -87,29 +87,6 @@ pub fn write_timeseries_csv_in_parts(
 /// the pages.
 pub(crate) const TEXT_PER_VALUE: usize = 24;
 
-/// The CSV text of whole rows, cut into one part per rayon worker when called from outside
-/// the pool (one part within it), formatted in parallel, in order.
-pub(crate) fn format_rows_in_parts(rows: &[f64], format: &RowFormat) -> Vec<Vec<u8>> {
-    use rayon::prelude::*;
-    const MIN_PART_ROWS: usize = 2048;
-    let width = format.width;
-    let n = rows.len() / width;
-    let parts = if rayon::current_thread_index().is_none() {
-        rayon::current_num_threads().clamp(1, (n / MIN_PART_ROWS).max(1))
-    } else {
-        1
-    };
-    let part_rows = n.div_ceil(parts).max(1);
-    rows[..n * width]
-        .par_chunks(part_rows * width)
-        .map(|part| {
-            let mut text = Vec::with_capacity(part.len() * TEXT_PER_VALUE);
-            format.format_rows(&mut text, part);
-            text
-        })
-        .collect()
-}
-
 /// How rows of the recorder are written as CSV text: their width, and the columns that
 /// usually repeat an earlier one of the same row (`u_appliedN` is `uN` unless an effect of the
 /// plant changed it): when the bits are equal, the text already written for that column is

@@ -233,15 +233,9 @@ mod tests {
         // Several rounds of blocks and a short last one, after a block streamed during "the run".
         let rows = 5 * TAIL_BLOCK_ROWS + 17;
         let mut rec = Recorder::new(1, &[], false, rows, true);
-        let mut x: u64 = 0x2545_f491_4f6c_dd1d;
+        // Distinct values over many magnitudes (the formatting itself is tested elsewhere).
         rec.data = (0..rec.width * rows)
-            .map(|_| {
-                x = x
-                    .wrapping_mul(6_364_136_223_846_793_005)
-                    .wrapping_add(1_442_695_040_888_963_407);
-                let v = f64::from_bits(x >> 2 | (x & 1) << 63);
-                if v.is_finite() { v } else { 0.5 }
-            })
+            .map(|i| (i as f64 * 0.37 - 1e3) * 1.1_f64.powi(i as i32 % 40))
             .collect();
         let dir = std::env::temp_dir().join(format!("frenet-csv-rounds-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();

@@ -8,6 +8,8 @@ use std::path::Path;
 use clap::Parser;
 use frenet_cli::{Cli, run};
 
+mod common;
+
 fn repo_file(p: &str) -> String {
     std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(p)).unwrap()
 }
@@ -113,26 +115,10 @@ fn summary_keys_and_figure_count_are_what_the_docs_say() {
     assert!(block.contains("\"source\""), "scenario.source");
 
     // The figures: 14 (SVG only by default) for a run of more than 1 s on a 7-joint arm.
-    let pngs = std::fs::read_dir(&out)
-        .unwrap()
-        .filter(|e| {
-            e.as_ref()
-                .unwrap()
-                .path()
-                .extension()
-                .is_some_and(|x| x == "png")
-        })
-        .count();
-    let svgs = std::fs::read_dir(&out)
-        .unwrap()
-        .filter(|e| {
-            e.as_ref()
-                .unwrap()
-                .path()
-                .extension()
-                .is_some_and(|x| x == "svg")
-        })
-        .count();
+    let (pngs, svgs) = (
+        common::files_with_extension(&out, "png"),
+        common::files_with_extension(&out, "svg"),
+    );
     assert_eq!((pngs, svgs), (0, 14), "SVG only by default");
     assert!(
         docs.contains("gives all 14 (14 files by default,\n28 with both)"),

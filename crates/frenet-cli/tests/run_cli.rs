@@ -5,6 +5,8 @@ use std::path::{Path, PathBuf};
 use clap::Parser;
 use frenet_cli::{Cli, run};
 
+mod common;
+
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("frenet-run-cli-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -141,23 +143,13 @@ fn refused_forced_run(target: &str) -> String {
     format!("{:#}", frenet(&args).0.unwrap_err())
 }
 
-/// `--force` replaces an earlier result only: a directory holding anything else, a file, or a
-/// path without a name of its own is refused before the run and keeps everything it held.
+/// `--figures` writes the formats it names (recorded in summary.json as the override of
+/// `output.figures`), and a list it cannot take is refused with the scenario's message before
+/// anything is written.
 #[test]
 fn figures_are_written_as_the_files_asked_for() {
     let dir = scratch("formats");
-    let files = |out: &std::path::Path, ext: &str| {
-        std::fs::read_dir(out)
-            .unwrap()
-            .filter(|e| {
-                e.as_ref()
-                    .unwrap()
-                    .path()
-                    .extension()
-                    .is_some_and(|x| x == ext)
-            })
-            .count()
-    };
+    let files = common::files_with_extension;
     // A half-second paper run into `out` with `--figures flag`.
     let run = |out: &std::path::Path, flag: &str| {
         let out_s = out.display().to_string();
@@ -204,6 +196,8 @@ fn figures_are_written_as_the_files_asked_for() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// `--force` replaces an earlier result only: a directory holding anything else, a file, or a
+/// path without a name of its own is refused before the run and keeps everything it held.
 #[test]
 fn force_never_deletes_what_is_not_a_result() {
     let dir = scratch("force");

@@ -16,17 +16,18 @@ use std::path::{Path, PathBuf};
 use std::sync::mpsc::{Receiver, SyncSender, TryRecvError, sync_channel};
 use std::thread::JoinHandle;
 
-use crate::output::{RowFormat, TEXT_PER_VALUE, WriteError};
+use crate::csv_rows::{CsvText, RowFormat};
+use crate::output::WriteError;
 use crate::recorder::Recorder;
 
 /// Rows handed over at once at least (fewer wait for the next sample) ...
 const MIN_BLOCK_ROWS: usize = 256;
 /// ... and at most (the size of each buffer).
-const MAX_BLOCK_ROWS: usize = 4096;
+const MAX_BLOCK_ROWS: usize = 1024;
 /// Buffers in flight between the run and the writer thread.
 const BUFFERS: usize = 2;
 /// Rows of the rest formatted per rayon worker and round after the run ([`CsvStream::finish`]).
-const TAIL_BLOCK_ROWS: usize = 1024;
+const TAIL_BLOCK_ROWS: usize = 256;
 
 /// A `timeseries.csv` being written: [`CsvStream::create`] before the run,
 /// [`crate::Simulation::run_streaming`] feeds it, [`CsvStream::finish`] completes the file.
@@ -81,12 +82,11 @@ impl CsvStream {
                 // Blocks of text are written whole: no buffer in between to copy them through.
                 let mut out = file;
                 out.write_all(&header)?;
-                // Sized as `format_rows` reserves for a block: it never grows.
-                let mut text = Vec::with_capacity(MAX_BLOCK_ROWS * width * TEXT_PER_VALUE);
+                let mut text = CsvText::for_rows(MAX_BLOCK_ROWS, width);
                 for block in full_rx {
                     text.clear();
                     thread_format.format_rows(&mut text, &block);
-                    out.write_all(&text)?;
+                    out.write_all(text.as_bytes())?;
                     // Never blocks: a full queue or a run that has ended does not need it.
                     let _ = empty_tx.try_send(block);
                 }
@@ -164,11 +164,11 @@ impl CsvStream {
         // page fault per 4 KiB they grew into (with the recorder's, ~15 % of a `--no-plots`
         // run under perf). The first round is formatted while the thread drains its queue.
         let parts = rayon::current_num_threads().max(1);
-        let mut texts: Vec<Vec<u8>> = (0..parts)
-            .map(|_| Vec::with_capacity(TAIL_BLOCK_ROWS * width * TEXT_PER_VALUE))
+        let mut texts: Vec<CsvText> = (0..parts)
+            .map(|_| CsvText::for_rows(TAIL_BLOCK_ROWS, width))
             .collect();
         let mut rounds = rest.chunks(parts * TAIL_BLOCK_ROWS * width);
-        let format_round = |texts: &mut Vec<Vec<u8>>, round: &[f64]| {
+        let format_round = |texts: &mut Vec<CsvText>, round: &[f64]| {
             use rayon::prelude::*;
             texts
                 .par_iter_mut()
@@ -186,7 +186,8 @@ impl CsvStream {
             .map_err(|e| err(e.to_string()))?;
         loop {
             for text in &texts[..filled] {
-                out.write_all(text).map_err(|e| err(e.to_string()))?;
+                out.write_all(text.as_bytes())
+                    .map_err(|e| err(e.to_string()))?;
             }
             match rounds.next() {
                 Some(round) => filled = format_round(&mut texts, round),

@@ -2,6 +2,7 @@
 //! closed loop as an ODE, stiff-aware integrators, terminations, metrics.
 
 pub mod closed_loop;
+mod csv_rows;
 pub mod csv_stream;
 pub mod driven;
 pub mod effects;

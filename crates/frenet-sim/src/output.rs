@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
+use crate::csv_rows::{CsvText, RowFormat};
 use crate::metrics::Metrics;
 use crate::recorder::Recorder;
 use crate::run::{RunResult, RunStats};
@@ -57,11 +58,11 @@ pub fn write_timeseries_csv_in_parts(
         w.write_all(&header)?;
         // Blocks of rows formatted into one reused buffer, each written whole.
         const BLOCK_ROWS: usize = 512;
-        let mut text = Vec::with_capacity(BLOCK_ROWS * width * TEXT_PER_VALUE);
+        let mut text = CsvText::for_rows(BLOCK_ROWS, width);
         for block in first.chunks(BLOCK_ROWS * width) {
             text.clear();
             format.format_rows(&mut text, block);
-            w.write_all(&text)?;
+            w.write_all(text.as_bytes())?;
         }
         Ok(())
     };
@@ -71,100 +72,17 @@ pub fn write_timeseries_csv_in_parts(
     let (streamed, texts) = rayon::join(&mut stream, || {
         rest.par_iter()
             .map(|part| {
-                let mut text = Vec::with_capacity(part.len() * TEXT_PER_VALUE);
+                let mut text = CsvText::for_rows(part.len() / width, width);
                 format.format_rows(&mut text, part);
                 text
             })
-            .collect::<Vec<Vec<u8>>>()
+            .collect::<Vec<CsvText>>()
     });
     streamed?;
-    texts.iter().try_for_each(|text| w.write_all(text))?;
+    texts
+        .iter()
+        .try_for_each(|text| w.write_all(text.as_bytes()))?;
     w.flush()
-}
-
-/// Bytes reserved per value: the paper case averages 20.4 (a full 17-digit value with its
-/// sign and comma is 23), and a buffer that has to grow copies itself and faults in twice
-/// the pages.
-pub(crate) const TEXT_PER_VALUE: usize = 24;
-
-/// How rows of the recorder are written as CSV text: their width, and the columns that
-/// usually repeat an earlier one of the same row (`u_appliedN` is `uN` unless an effect of the
-/// plant changed it): when the bits are equal, the text already written for that column is
-/// copied instead of being formatted again (the bytes are the same; 7 of the paper case's 69
-/// columns).
-#[derive(Clone, Debug)]
-pub(crate) struct RowFormat {
-    pub(crate) width: usize,
-    copy_of: Vec<Option<usize>>,
-}
-
-impl RowFormat {
-    pub(crate) fn new(names: &[String]) -> Self {
-        let copy_of = names
-            .iter()
-            .enumerate()
-            .map(|(j, name)| {
-                let joint = name.strip_prefix("u_applied")?;
-                let source = format!("u{joint}");
-                names[..j].iter().position(|n| *n == source)
-            })
-            .collect();
-        RowFormat {
-            width: names.len().max(1),
-            copy_of,
-        }
-    }
-
-    /// Appends the CSV text of whole rows (`width` values each) to `out`.
-    pub(crate) fn format_rows(&self, out: &mut Vec<u8>, rows: &[f64]) {
-        let width = self.width;
-        let mut text = zmij::Buffer::new();
-        // One row is assembled in a fixed buffer (a value is at most 24 bytes and its
-        // separator), then appended whole: no capacity check per value.
-        let mut line = vec![0_u8; width * (TEXT_PER_VALUE + 1)];
-        // Where each column's text starts and ends in `line`.
-        let mut spans = vec![(0_usize, 0_usize); width];
-        out.reserve(rows.len() * TEXT_PER_VALUE);
-        for row in rows.chunks_exact(width) {
-            let mut pos = 0;
-            for (j, (&v, copy_of)) in row.iter().zip(&self.copy_of).enumerate() {
-                let start = pos;
-                match *copy_of {
-                    // The source column k < j is already in `line`.
-                    Some(k) if row[k].to_bits() == v.to_bits() => {
-                        let (a, b) = spans[k];
-                        line.copy_within(a..b, pos);
-                        pos += b - a;
-                    }
-                    _ => pos = put_shortest(&mut line, pos, &mut text, v),
-                }
-                spans[j] = (start, pos);
-                line[pos] = b',';
-                pos += 1;
-            }
-            line[pos - 1] = b'\n';
-            out.extend_from_slice(&line[..pos]);
-        }
-    }
-}
-
-/// Writes the shortest text that parses back to `v` (NaN and ±inf as `NaN`, `inf`, `-inf`) into
-/// `line` at `pos`; returns the end.
-fn put_shortest(line: &mut [u8], pos: usize, text: &mut zmij::Buffer, v: f64) -> usize {
-    let s = text.format(v).as_bytes();
-    let s = s.strip_suffix(b".0").unwrap_or(s);
-    // zmij writes a positive exponent (|v| >= 1e16) with its sign, ryu (the files before) not.
-    if v.abs() >= 1e16
-        && let Some(plus) = s.iter().position(|&b| b == b'+')
-    {
-        let (head, tail) = (&s[..plus], &s[plus + 1..]);
-        line[pos..pos + head.len()].copy_from_slice(head);
-        line[pos + head.len()..pos + head.len() + tail.len()].copy_from_slice(tail);
-        pos + head.len() + tail.len()
-    } else {
-        line[pos..pos + s.len()].copy_from_slice(s);
-        pos + s.len()
-    }
 }
 
 /// Writes the time series as `timeseries.parquet` ([`crate::parquet_columns`]): the columns

@@ -66,7 +66,8 @@ impl Simulation {
 
     /// [`Simulation::run`] with the time series recorded and handed to `csv` as the run goes
     /// on, for a writer thread to format and write while the run goes on (complete the file
-    /// with [`CsvStream::finish`]).
+    /// with [`CsvStream::finish`]). With a [`CsvStream::create_file_only`] stream the result's
+    /// recorder is empty: the rows are only in the file.
     pub fn run_streaming(
         &mut self,
         csv: &mut CsvStream,
@@ -78,7 +79,7 @@ impl Simulation {
     fn run_into(
         &mut self,
         record: bool,
-        csv: Option<&mut CsvStream>,
+        mut csv: Option<&mut CsvStream>,
         progress: &mut dyn FnMut(f64),
     ) -> RunResult {
         self.restart();
@@ -103,14 +104,19 @@ impl Simulation {
         metrics.saturation_limit = self.cl.saturation.as_ref().map(|s| s.limit.clone());
         let axis_goal = self.cl.axis_goal();
         metrics.axis_goal = axis_goal.is_some();
+        // A file-only stream takes the rows itself: the recorder then keeps none.
+        let csv_takes_rows = csv.as_mut().is_some_and(|csv| {
+            let names = crate::recorder::columns(n, &signals, axis_goal.is_some());
+            csv.begin(&names, n_samples + 1)
+        });
         let mut run = Runner {
             limits: s.limits,
             recorder: Recorder::new(
                 n,
                 &signals,
-                self.cl.axis_goal().is_some(),
+                axis_goal.is_some(),
                 n_samples + 1,
-                record,
+                record && !csv_takes_rows,
             ),
             metrics,
             joint_bounds: joint_limits
@@ -128,10 +134,8 @@ impl Simulation {
             },
             axis_goal,
             csv,
+            csv_takes_rows,
         };
-        if let Some(csv) = &mut run.csv {
-            csv.begin(run.recorder.names());
-        }
         let start = Instant::now();
         let termination = match self.period() {
             Some(period) => self.run_fixed(&mut run, period, n_samples, progress),
@@ -273,8 +277,10 @@ struct Runner<'a> {
     c_rel0: Mat3,
     c_ref: Option<Mat3>,
     axis_goal: Option<(Vec3, Vec3)>,
-    /// Where the recorded rows go as the run goes on, if anywhere.
+    /// Where the recorded rows go as the run goes on, if anywhere ...
     csv: Option<&'a mut CsvStream>,
+    /// ... and whether they go there instead of into the recorder.
+    csv_takes_rows: bool,
 }
 
 impl Runner<'_> {
@@ -319,7 +325,11 @@ impl Runner<'_> {
         self.samples += 1;
         self.recorder.record(t, x, cl);
         if let Some(csv) = &mut self.csv {
-            csv.offer(&self.recorder.data);
+            if self.csv_takes_rows {
+                csv.record(t, x, cl);
+            } else {
+                csv.offer(&self.recorder.data);
+            }
         }
     }
 

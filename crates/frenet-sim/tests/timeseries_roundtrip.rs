@@ -249,6 +249,55 @@ fn a_csv_written_during_the_run_is_the_one_written_after_it() {
 }
 
 #[test]
+fn a_file_only_csv_stream_writes_the_rows_a_recorder_would_have_kept() {
+    use frenet_sim::csv_stream::CsvStream;
+    let dir = scratch("stream-file-only");
+    // 5001 rows (several full blocks, some queued while the thread is busy, a partial one
+    // left), 101 rows (less than a block), and a run that ends early.
+    let cases = [
+        ("5s", "duration = 5.0", None),
+        ("short", "duration = 0.1", None),
+        (
+            "early",
+            "duration = 2.0",
+            Some((
+                "step = 0.001",
+                "step = 0.001\n[simulation.limits]\nmax_q_dot = 0.3",
+            )),
+        ),
+    ];
+    for (tag, duration, stop) in cases {
+        let mut edits = vec![("duration = 30.0", duration)];
+        edits.extend(stop);
+        let s = common::scenario(&edits);
+        let path = dir.join(format!("{tag}.csv"));
+        let mut csv = CsvStream::create_file_only(&path).unwrap();
+        let streamed_run = frenet_sim::simulate_streaming(&s, &mut csv, &mut |_| {});
+        assert_eq!(
+            streamed_run.recorder.rows(),
+            0,
+            "{tag}: the recorder kept rows"
+        );
+        assert!(!streamed_run.recorder.enabled(), "{tag}");
+        csv.finish(&streamed_run.recorder).unwrap();
+        // The same run recorded in memory, written after it.
+        let recorded = simulate(&s, true, &mut |_| {});
+        assert_eq!(streamed_run.termination, recorded.termination, "{tag}");
+        if stop.is_some() {
+            assert!(!recorded.termination.is_completed(), "{tag}");
+        }
+        let mut after = Vec::new();
+        write_timeseries_csv(&mut after, &recorded.recorder).unwrap();
+        let streamed = std::fs::read(&path).unwrap();
+        assert!(
+            streamed == after,
+            "{tag}: the file-only stream's file differs"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn a_csv_stream_that_cannot_create_its_file_names_it() {
     let dir = scratch("stream-bad");
     let path = dir.join("missing").join("timeseries.csv");

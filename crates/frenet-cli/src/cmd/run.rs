@@ -116,11 +116,18 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
             b.set_message(format!("t = {t:.2} s / {} s", scenario.duration()));
         }
     };
-    // A CSV is written while the run goes on, by a thread on the other core (issue 17).
+    // A CSV is written while the run goes on, by a thread on the other core (issue 17);
+    // without figures nothing else reads the rows, so they are kept only until written.
+    let plots = !args.no_plots && scenario.plots();
     let mut csv = match scenario.output_format() {
-        TimeseriesFormat::Csv => Some(CsvStream::create(
-            &staged.path().join(TimeseriesFormat::Csv.file_name()),
-        )?),
+        TimeseriesFormat::Csv => {
+            let path = staged.path().join(TimeseriesFormat::Csv.file_name());
+            Some(if plots {
+                CsvStream::create(&path)?
+            } else {
+                CsvStream::create_file_only(&path)?
+            })
+        }
         TimeseriesFormat::Parquet => None,
     };
     let result = match &mut csv {
@@ -131,13 +138,7 @@ pub fn run(args: RunArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         b.finish_and_clear();
     }
 
-    write_results(
-        staged.path(),
-        &scenario,
-        &result,
-        !args.no_plots && scenario.plots(),
-        csv,
-    )?;
+    write_results(staged.path(), &scenario, &result, plots, csv)?;
     if args.view {
         let run = crate::cmd::view::load_run(staged.path())?;
         let page = staged.path().join("view.html");

@@ -58,12 +58,32 @@ impl CsvText {
 #[derive(Clone, Debug)]
 pub(crate) struct RowFormat {
     pub(crate) width: usize,
-    copy_of: Vec<Option<usize>>,
+    /// The row's columns in order, as stretches: most columns only need formatting, so
+    /// they are runs with nothing to check per value.
+    stretches: Vec<Stretch>,
+    /// Sources of copies: where their text is kept while the row is written.
+    slots: usize,
+}
+
+/// Consecutive columns of a row, written alike.
+#[derive(Clone, Debug, PartialEq)]
+enum Stretch {
+    /// Columns formatted one after the other.
+    Plain(std::ops::Range<usize>),
+    /// A column a later one may copy: where its text is goes into span `slot`.
+    Source { column: usize, slot: usize },
+    /// A column usually equal to an earlier `source` (its text in span `slot`): the text is
+    /// copied when the bits are equal.
+    Copy {
+        column: usize,
+        source: usize,
+        slot: usize,
+    },
 }
 
 impl RowFormat {
     pub(crate) fn new(names: &[String]) -> Self {
-        let copy_of = names
+        let copy_of: Vec<Option<usize>> = names
             .iter()
             .enumerate()
             .map(|(j, name)| {
@@ -72,9 +92,37 @@ impl RowFormat {
                 names[..j].iter().position(|n| *n == source)
             })
             .collect();
+        let mut slot_of = vec![None; names.len()];
+        let mut slots = 0;
+        for &k in copy_of.iter().flatten() {
+            if slot_of[k].is_none() {
+                slot_of[k] = Some(slots);
+                slots += 1;
+            }
+        }
+        let mut stretches: Vec<Stretch> = Vec::new();
+        for j in 0..names.len() {
+            let stretch = match (copy_of[j], slot_of[j]) {
+                (Some(source), _) => Stretch::Copy {
+                    column: j,
+                    source,
+                    slot: slot_of[source].expect("every source has a slot"),
+                },
+                (None, Some(slot)) => Stretch::Source { column: j, slot },
+                (None, None) => match stretches.last_mut() {
+                    Some(Stretch::Plain(r)) => {
+                        r.end = j + 1;
+                        continue;
+                    }
+                    _ => Stretch::Plain(j..j + 1),
+                },
+            };
+            stretches.push(stretch);
+        }
         RowFormat {
             width: names.len().max(1),
-            copy_of,
+            stretches,
+            slots,
         }
     }
 
@@ -83,28 +131,47 @@ impl RowFormat {
         let width = self.width;
         let row_max = width * VALUE_MAX;
         let mut text = zmij::Buffer::new();
-        // Where each column's text starts and ends in the row.
-        let mut spans = vec![(0_usize, 0_usize); width];
+        // Where each source column's text starts and ends in the row.
+        let mut spans = vec![(0_usize, 0_usize); self.slots];
         for row in rows.chunks_exact(width) {
             // The row is written in place after the text (room for the longest row, so no
             // capacity check per value), then the text extended over it.
             let line = out.room(row_max);
             let mut pos = 0;
-            for (j, (&v, copy_of)) in row.iter().zip(&self.copy_of).enumerate() {
-                let start = pos;
-                match *copy_of {
-                    // The source column k < j is already in the row.
-                    Some(k) if row[k].to_bits() == v.to_bits() => {
-                        let (a, b) = spans[k];
-                        let (done, rest) = line.split_at_mut(pos);
-                        copy_short(rest, &done[a..b]);
-                        pos += b - a;
+            for stretch in &self.stretches {
+                match *stretch {
+                    Stretch::Plain(ref columns) => {
+                        for &v in &row[columns.clone()] {
+                            pos = put_shortest(line, pos, &mut text, v);
+                            line[pos] = b',';
+                            pos += 1;
+                        }
                     }
-                    _ => pos = put_shortest(line, pos, &mut text, v),
+                    Stretch::Source { column, slot } => {
+                        let start = pos;
+                        pos = put_shortest(line, pos, &mut text, row[column]);
+                        spans[slot] = (start, pos);
+                        line[pos] = b',';
+                        pos += 1;
+                    }
+                    Stretch::Copy {
+                        column,
+                        source,
+                        slot,
+                    } => {
+                        let v = row[column];
+                        if row[source].to_bits() == v.to_bits() {
+                            let (a, b) = spans[slot];
+                            let (done, rest) = line.split_at_mut(pos);
+                            copy_short(rest, &done[a..b]);
+                            pos += b - a;
+                        } else {
+                            pos = put_shortest(line, pos, &mut text, v);
+                        }
+                        line[pos] = b',';
+                        pos += 1;
+                    }
                 }
-                spans[j] = (start, pos);
-                line[pos] = b',';
-                pos += 1;
             }
             line[pos - 1] = b'\n';
             out.len += pos;
@@ -182,6 +249,39 @@ mod tests {
                 "length {n} wrote past its end"
             );
         }
+    }
+
+    #[test]
+    fn columns_become_plain_runs_sources_and_copies() {
+        let names: Vec<String> = ["t", "u1", "u2", "x", "y", "u_applied1", "u_applied2", "z"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
+        let f = RowFormat::new(&names);
+        assert_eq!(f.slots, 2);
+        assert_eq!(
+            f.stretches,
+            [
+                Stretch::Plain(0..1),
+                Stretch::Source { column: 1, slot: 0 },
+                Stretch::Source { column: 2, slot: 1 },
+                Stretch::Plain(3..5),
+                Stretch::Copy {
+                    column: 5,
+                    source: 1,
+                    slot: 0
+                },
+                Stretch::Copy {
+                    column: 6,
+                    source: 2,
+                    slot: 1
+                },
+                Stretch::Plain(7..8),
+            ]
+        );
+        let mut text = CsvText::for_rows(1, f.width);
+        f.format_rows(&mut text, &[0.5, 1.25, -3.0, 4.0, 5.0, 1.25, 3.0, 6.0]);
+        assert_eq!(text.as_bytes(), b"0.5,1.25,-3,4,5,1.25,3,6\n");
     }
 
     #[test]

@@ -32,12 +32,22 @@ use crate::recorder::Recorder;
 
 /// Rows handed over at once at least (fewer wait for the next sample) ...
 const MIN_BLOCK_ROWS: usize = 256;
-/// ... and at most (the size of each buffer); the rows of a file-only stream's block.
-const MAX_BLOCK_ROWS: usize = 1024;
+/// ... and at most (the size of each buffer); the rows of a file-only stream's block. Small
+/// enough that the blocks still queued when the run ends are formatted quickly.
+const MAX_BLOCK_ROWS: usize = 512;
 /// Blocks queued for the writer thread at most.
 const BUFFERS: usize = 2;
 /// Rows of the rest formatted per rayon worker and round after the run ([`CsvStream::finish`]).
 const TAIL_BLOCK_ROWS: usize = 256;
+/// Texts of the rest in flight per rayon worker (being formatted, queued, being written).
+const TAIL_TEXTS_PER_WORKER: usize = 3;
+
+/// What the writer thread is given: rows to format and write (during the run), or text
+/// formatted by rayon's workers to write (the rest, after it), in the file's order.
+enum Job {
+    Rows(Vec<f64>),
+    Text(CsvText),
+}
 
 /// A `timeseries.csv` being written: [`CsvStream::create`] (or
 /// [`CsvStream::create_file_only`]) before the run, [`crate::Simulation::run_streaming`]
@@ -55,8 +65,10 @@ struct Active {
     rows: Rows,
     /// Rows handed over so far (the file holds, or will hold, rows 0..sent).
     sent: usize,
-    full: SyncSender<Vec<f64>>,
+    full: SyncSender<Job>,
     empty: Receiver<Vec<f64>>,
+    /// Texts the thread has written, handed back for the next round of the rest.
+    written: Receiver<CsvText>,
     /// The thread gave up (a write failed): nothing more is handed over; `finish` reports it.
     dead: bool,
     writer: JoinHandle<std::io::Result<File>>,
@@ -113,9 +125,12 @@ impl CsvStream {
         let format = RowFormat::new(names);
         let width = format.width;
         let thread_format = format.clone();
-        let (full, full_rx) = sync_channel::<Vec<f64>>(BUFFERS);
-        // Room for every block the thread can hold: it never drops one it could hand back.
+        let (full, full_rx) = sync_channel::<Job>(BUFFERS);
+        // Room for every block or text the thread can hold: it never drops one it could hand
+        // back.
         let (empty_tx, empty) = sync_channel::<Vec<f64>>(BUFFERS + 1);
+        let texts = TAIL_TEXTS_PER_WORKER * rayon::current_num_threads().max(1);
+        let (written_tx, written) = sync_channel::<CsvText>(texts);
         let mut header = names.join(",").into_bytes();
         header.push(b'\n');
         let writer = std::thread::Builder::new().name("frenet-csv".into()).spawn(
@@ -124,13 +139,23 @@ impl CsvStream {
                 let mut out = file;
                 out.write_all(&header)?;
                 let mut text = CsvText::for_rows(MAX_BLOCK_ROWS, width);
-                for block in full_rx {
-                    text.clear();
-                    thread_format.format_rows(&mut text, &block);
-                    out.write_all(text.as_bytes())?;
-                    // Never blocks: a full queue or a run that has ended does not need it.
-                    let _ = empty_tx.try_send(block);
+                for job in full_rx {
+                    match job {
+                        Job::Rows(block) => {
+                            text.clear();
+                            thread_format.format_rows(&mut text, &block);
+                            out.write_all(text.as_bytes())?;
+                            // Never blocks: a full queue or a run that has ended does not
+                            // need it.
+                            let _ = empty_tx.try_send(block);
+                        }
+                        Job::Text(rest) => {
+                            out.write_all(rest.as_bytes())?;
+                            let _ = written_tx.try_send(rest);
+                        }
+                    }
                 }
+                out.flush()?;
                 Ok(out)
             },
         );
@@ -159,6 +184,7 @@ impl CsvStream {
             sent: 0,
             full,
             empty,
+            written,
             dead: false,
             writer,
         });
@@ -231,11 +257,10 @@ impl CsvStream {
             rows,
             sent,
             full,
+            written,
             writer,
             ..
         } = a;
-        // No more blocks: the thread writes those it has and returns the file.
-        drop(full);
         let width = format.width;
         let piece = TAIL_BLOCK_ROWS * width;
         // The rows not handed over, in order, cut into pieces of at most TAIL_BLOCK_ROWS.
@@ -254,55 +279,52 @@ impl CsvStream {
                 .flat_map(|b| b.chunks(piece))
                 .collect(),
         };
-        // A round at a time: a piece per rayon worker formatted in parallel into buffers kept
-        // from round to round, and written in order while the next round is formatted (two
-        // sets of buffers, one being written, one filled). Fresh buffers for the whole rest
-        // cost a page fault per 4 KiB they grew into (with the recorder's, ~15 % of a
-        // `--no-plots` run under perf). The first round is formatted while the thread drains
-        // its queue.
+        // A round at a time: a piece per rayon worker formatted in parallel, the texts queued
+        // for the thread, which writes them after the blocks it still has, in order, while
+        // the next round is formatted. Texts are reused once written (fresh ones for the
+        // whole rest cost a page fault per 4 KiB they grew into: with the recorder's, ~15 % of
+        // a `--no-plots` run under perf).
         let parts = rayon::current_num_threads().max(1);
-        let texts = || -> Vec<CsvText> {
-            (0..parts)
-                .map(|_| CsvText::for_rows(TAIL_BLOCK_ROWS, width))
-                .collect()
+        let mut unused = TAIL_TEXTS_PER_WORKER * parts;
+        let mut next_text = || {
+            if unused > 0 {
+                unused -= 1;
+                Some(CsvText::for_rows(TAIL_BLOCK_ROWS, width))
+            } else {
+                // None: the thread stopped (a failed write), reported by its join below.
+                written.recv().ok()
+            }
         };
-        let (mut ready, mut spare) = (texts(), texts());
-        let mut rounds = pieces.chunks(parts);
-        let format_round = |texts: &mut Vec<CsvText>, round: &[&[f64]]| {
-            use rayon::prelude::*;
-            texts
-                .par_iter_mut()
-                .zip(round.par_iter())
-                .for_each(|(text, piece)| {
-                    text.clear();
-                    format.format_rows(text, piece);
-                });
-            round.len()
-        };
-        let mut filled = rounds.next().map_or(0, |r| format_round(&mut ready, r));
-        let mut out = writer
+        'rounds: for round in pieces.chunks(parts) {
+            let mut texts = Vec::with_capacity(round.len());
+            for _ in round {
+                match next_text() {
+                    Some(t) => texts.push(t),
+                    None => break 'rounds,
+                }
+            }
+            {
+                use rayon::prelude::*;
+                texts
+                    .par_iter_mut()
+                    .zip(round.par_iter())
+                    .for_each(|(text, piece)| {
+                        text.clear();
+                        format.format_rows(text, piece);
+                    });
+            }
+            for text in texts {
+                if full.send(Job::Text(text)).is_err() {
+                    break 'rounds;
+                }
+            }
+        }
+        // Nothing more: the thread writes what it has and returns the file.
+        drop(full);
+        writer
             .join()
             .map_err(|_| err("the CSV writer thread panicked".into()))?
             .map_err(|e| err(e.to_string()))?;
-        loop {
-            let next = rounds.next();
-            let (written, next_filled) = rayon::join(
-                || -> std::io::Result<()> {
-                    for text in &ready[..filled] {
-                        out.write_all(text.as_bytes())?;
-                    }
-                    Ok(())
-                },
-                || next.map_or(0, |r| format_round(&mut spare, r)),
-            );
-            written.map_err(|e| err(e.to_string()))?;
-            if next.is_none() {
-                break;
-            }
-            std::mem::swap(&mut ready, &mut spare);
-            filled = next_filled;
-        }
-        out.flush().map_err(|e| err(e.to_string()))?;
         Ok(self.path)
     }
 }
@@ -330,7 +352,7 @@ impl Active {
         let width = self.format.width;
         buf.extend_from_slice(&data[self.sent * width..end * width]);
         // Never blocks: the channel holds as many blocks as there are buffers.
-        match self.full.try_send(buf) {
+        match self.full.try_send(Job::Rows(buf)) {
             Ok(()) => self.sent = end,
             Err(_) => self.dead = true,
         }
@@ -364,14 +386,20 @@ impl Active {
             && let Some(block) = waiting.pop_front()
         {
             let rows = block.len() / width;
-            match self.full.try_send(block) {
+            match self.full.try_send(Job::Rows(block)) {
                 Ok(()) => self.sent += rows,
-                Err(TrySendError::Full(block)) => {
-                    waiting.push_front(block);
+                // The queue is full: the block waits for the next try.
+                Err(TrySendError::Full(job)) => {
+                    if let Job::Rows(block) = job {
+                        waiting.push_front(block);
+                    }
                     break;
                 }
-                Err(TrySendError::Disconnected(block)) => {
-                    waiting.push_front(block);
+                // The thread stopped (a failed write, reported by `finish`).
+                Err(TrySendError::Disconnected(job)) => {
+                    if let Job::Rows(block) = job {
+                        waiting.push_front(block);
+                    }
                     self.dead = true;
                 }
             }
@@ -397,8 +425,8 @@ mod tests {
         let path = dir.join("timeseries.csv");
         let mut stream = CsvStream::create(&path).unwrap();
         assert!(!stream.begin(rec.names(), rows));
-        stream.offer(&rec.data[..rec.width * 600]);
-        assert_eq!(stream.rows_streamed(), 600);
+        stream.offer(&rec.data[..rec.width * 300]);
+        assert_eq!(stream.rows_streamed(), 300);
         stream.finish(&rec).unwrap();
         let mut expected = Vec::new();
         crate::output::write_timeseries_csv(&mut expected, &rec).unwrap();

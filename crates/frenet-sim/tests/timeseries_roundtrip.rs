@@ -298,6 +298,30 @@ fn a_file_only_csv_stream_writes_the_rows_a_recorder_would_have_kept() {
 }
 
 #[test]
+fn a_csv_stream_whose_writes_fail_reports_it_after_the_run() {
+    use frenet_sim::csv_stream::CsvStream;
+    // /dev/full opens, and every write to it fails (ENOSPC): the writer thread stops early,
+    // the run goes on to its end, and `finish` names the file, in both modes.
+    let full = std::path::Path::new("/dev/full");
+    if !full.exists() {
+        eprintln!("no /dev/full here: skipped");
+        return;
+    }
+    let s = common::scenario(&[("duration = 30.0", "duration = 3.0")]);
+    for file_only in [false, true] {
+        let mut csv = if file_only {
+            CsvStream::create_file_only(full).unwrap()
+        } else {
+            CsvStream::create(full).unwrap()
+        };
+        let r = frenet_sim::simulate_streaming(&s, &mut csv, &mut |_| {});
+        assert!(r.termination.is_completed(), "{}", r.termination);
+        let e = csv.finish(&r.recorder).err().expect("writes to /dev/full fail");
+        assert!(e.to_string().contains("/dev/full"), "{e}");
+    }
+}
+
+#[test]
 fn a_csv_stream_that_cannot_create_its_file_names_it() {
     let dir = scratch("stream-bad");
     let path = dir.join("missing").join("timeseries.csv");

@@ -3,8 +3,8 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use crate::columns::Columns;
 use crate::joint_groups::JointAxes;
-use crate::table::Table;
 use frenet_report::{
     Band, Figure, FigureFormats, LineStyle, Marker, Panel, Path3d, Path3dSeries, PlotError, Series,
 };
@@ -12,7 +12,7 @@ use frenet_report::{
 /// One named run for overlay figures (a single run for `frenet run`).
 pub struct RunSeries<'a> {
     pub label: &'a str,
-    pub rec: &'a Table,
+    pub rec: &'a dyn Columns,
     pub style: LineStyle,
     /// Index into frenet_report's palette.
     pub color: usize,
@@ -21,12 +21,12 @@ pub struct RunSeries<'a> {
     pub ended_early: Option<(f64, &'a str)>,
 }
 
-fn col(rec: &Table, name: &str) -> Vec<f64> {
+fn col(rec: &dyn Columns, name: &str) -> Vec<f64> {
     rec.col(name)
 }
 
 /// A column for a series: shared with the table, not copied (empty if missing, as `col`).
-fn shared(rec: &Table, name: &str) -> Arc<[f64]> {
+fn shared(rec: &dyn Columns, name: &str) -> Arc<[f64]> {
     rec.shared(name).unwrap_or_else(|| Arc::from([]))
 }
 
@@ -122,7 +122,7 @@ pub fn write_all(
         .collect();
 
     // Fig. 6: the path in 3D.
-    let points = |rec: &Table, a: &str, b: &str, c: &str| -> Vec<[f64; 3]> {
+    let points = |rec: &dyn Columns, a: &str, b: &str, c: &str| -> Vec<[f64; 3]> {
         let (x, y, z) = (col(rec, a), col(rec, b), col(rec, c));
         x.iter()
             .zip(&y)
@@ -147,7 +147,7 @@ pub fn write_all(
     });
     // The second view: the start, zoomed, where the paths separate.
     let inset = initial_deviation(first).map(|(t_w, peak)| {
-        let until = |rec: &Table, p: &[[f64; 3]]| -> Vec<[f64; 3]> {
+        let until = |rec: &dyn Columns, p: &[[f64; 3]]| -> Vec<[f64; 3]> {
             let n = col(rec, "t").iter().take_while(|&&t| t <= t_w).count();
             p[..n.min(p.len())].to_vec()
         };
@@ -495,7 +495,7 @@ pub fn write_all(
 /// The initial deviation of a run: the time its ‖e_d‖ has first fallen to a quarter of its
 /// peak after it, and the peak [m]; None when that is not within the first half of the run
 /// (no initial transient to zoom on) or the run has no e_d.
-fn initial_deviation(rec: &Table) -> Option<(f64, f64)> {
+fn initial_deviation(rec: &dyn Columns) -> Option<(f64, f64)> {
     let t = rec.get("t")?;
     let e = rec.get("e_d_norm")?;
     let (k_peak, peak) = e

@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 pub mod cmd;
+pub mod columns;
 pub mod figures;
 pub mod joint_groups;
 pub mod numfmt;

@@ -1,5 +1,5 @@
-//! Named columns of f64: a recorded run, a robot log read from CSV, a run's Parquet time
-//! series, or their resampling.
+//! Named columns of f64: a robot log read from CSV, a run's Parquet time series, or their
+//! resampling (a run's recorder is read through [`crate::columns::RecordedColumns`]).
 
 use std::path::Path;
 use std::sync::Arc;
@@ -15,16 +15,6 @@ pub struct Table {
 }
 
 impl Table {
-    /// The recorded time series of a run.
-    pub fn from_recorder(rec: &frenet_sim::recorder::Recorder) -> Table {
-        let names = rec.names().to_vec();
-        // A column at a time, gathered from the rows straight into its shared allocation.
-        let cols = (0..names.len())
-            .map(|j| rec.column(j).collect::<Arc<[f64]>>())
-            .collect();
-        Table { names, cols }
-    }
-
     /// Reads a CSV file with a header of column names and numeric rows. Errors name the file,
     /// the line and the column.
     pub fn read_csv(file: &Path) -> anyhow::Result<Table> {

@@ -316,7 +316,10 @@ fn a_csv_stream_whose_writes_fail_reports_it_after_the_run() {
         };
         let r = frenet_sim::simulate_streaming(&s, &mut csv, &mut |_| {});
         assert!(r.termination.is_completed(), "{}", r.termination);
-        let e = csv.finish(&r.recorder).err().expect("writes to /dev/full fail");
+        let e = csv
+            .finish(&r.recorder)
+            .err()
+            .expect("writes to /dev/full fail");
         assert!(e.to_string().contains("/dev/full"), "{e}");
     }
 }

@@ -209,10 +209,10 @@ fn write_summary_and_figures(
         let band_of = |column: &str| m.bands.iter().find(|b| b.column == column).map(|b| b.bound);
         let bound = |i: usize| band_of(&format!("e_q_dot{}", i + 1)).unwrap_or(f64::NAN);
         let lambda = band_of("E_norm").unwrap_or(f64::NAN);
-        let table = crate::table::Table::from_recorder(&result.recorder);
+        let columns = crate::columns::RecordedColumns::new(&result.recorder);
         let runs = [RunSeries {
             label: scenario.name(),
-            rec: &table,
+            rec: &columns,
             style: LineStyle::Solid,
             color: 0,
             ended_early: (!result.termination.is_completed())

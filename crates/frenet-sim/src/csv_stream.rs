@@ -39,8 +39,8 @@ const MAX_BLOCK_ROWS: usize = 512;
 const BUFFERS: usize = 2;
 /// Rows of the rest formatted per rayon worker and round after the run ([`CsvStream::finish`]).
 const TAIL_BLOCK_ROWS: usize = 256;
-/// Texts of the rest in flight per rayon worker (being formatted, queued, being written).
-const TAIL_TEXTS_PER_WORKER: usize = 3;
+/// Written texts of the rest held for reuse at most (more are freed).
+const TAIL_TEXTS_KEPT: usize = 8;
 
 /// What the writer thread is given: rows to format and write (during the run), or text
 /// formatted by rayon's workers to write (the rest, after it), in the file's order.
@@ -129,8 +129,8 @@ impl CsvStream {
         // Room for every block or text the thread can hold: it never drops one it could hand
         // back.
         let (empty_tx, empty) = sync_channel::<Vec<f64>>(BUFFERS + 1);
-        let texts = TAIL_TEXTS_PER_WORKER * rayon::current_num_threads().max(1);
-        let (written_tx, written) = sync_channel::<CsvText>(texts);
+        // Not sized by rayon's pool: starting it here would start its threads during the run.
+        let (written_tx, written) = sync_channel::<CsvText>(TAIL_TEXTS_KEPT);
         let mut header = names.join(",").into_bytes();
         header.push(b'\n');
         let writer = std::thread::Builder::new().name("frenet-csv".into()).spawn(
@@ -283,26 +283,18 @@ impl CsvStream {
         // for the thread, which writes them after the blocks it still has, in order, while
         // the next round is formatted. Texts are reused once written (fresh ones for the
         // whole rest cost a page fault per 4 KiB they grew into: with the recorder's, ~15 % of
-        // a `--no-plots` run under perf).
+        // a `--no-plots` run under perf); the thread's queue holds BUFFERS, so at most a few
+        // rounds are in flight.
         let parts = rayon::current_num_threads().max(1);
-        let mut unused = TAIL_TEXTS_PER_WORKER * parts;
-        let mut next_text = || {
-            if unused > 0 {
-                unused -= 1;
-                Some(CsvText::for_rows(TAIL_BLOCK_ROWS, width))
-            } else {
-                // None: the thread stopped (a failed write), reported by its join below.
-                written.recv().ok()
-            }
-        };
         'rounds: for round in pieces.chunks(parts) {
-            let mut texts = Vec::with_capacity(round.len());
-            for _ in round {
-                match next_text() {
-                    Some(t) => texts.push(t),
-                    None => break 'rounds,
-                }
-            }
+            let mut texts: Vec<CsvText> = round
+                .iter()
+                .map(|_| {
+                    written
+                        .try_recv()
+                        .unwrap_or_else(|_| CsvText::for_rows(TAIL_BLOCK_ROWS, width))
+                })
+                .collect();
             {
                 use rayon::prelude::*;
                 texts

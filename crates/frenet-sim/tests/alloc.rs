@@ -222,3 +222,35 @@ fn a_run_writing_its_csv_as_it_goes_allocates_the_same_for_any_length() {
     assert_eq!(short, long, "allocations: {short} in 1 s, {long} in 4 s");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_file_only_csv_run_allocates_only_its_reserved_blocks_more_when_longer() {
+    // A file-only stream reserves a block of 512 rows per 512 recorded (and one more) before
+    // the first step: 4001 rows reserve 9, 1001 rows 3. Nothing else depends on the length.
+    let dir = std::env::temp_dir().join(format!("frenet-alloc-csv-only-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let count = |duration: f64| {
+        let set =
+            frenet_sim::Override::parse(&format!("simulation.duration={duration:?}")).unwrap();
+        let s = Scenario::paper_with(&[set]).unwrap();
+        let mut sim = s.simulation();
+        let path = dir.join("t.csv");
+        let mut csv = frenet_sim::csv_stream::CsvStream::create_file_only(&path).unwrap();
+        let mut result = None;
+        let n = allocations_in(|| result = Some(sim.run_streaming(&mut csv, &mut |_| {})));
+        let result = result.unwrap();
+        assert_eq!(result.recorder.rows(), 0);
+        csv.finish(&result.recorder).unwrap();
+        let rows = std::fs::read_to_string(&path).unwrap().lines().count() - 1;
+        (n, rows)
+    };
+    let (short, short_rows) = count(1.0);
+    let (long, long_rows) = count(4.0);
+    assert_eq!((short_rows, long_rows), (1001, 4001));
+    assert_eq!(
+        long - short,
+        6,
+        "allocations: {short} in 1 s, {long} in 4 s"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

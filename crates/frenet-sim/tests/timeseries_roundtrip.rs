@@ -318,8 +318,7 @@ fn a_csv_stream_whose_writes_fail_reports_it_after_the_run() {
         assert!(r.termination.is_completed(), "{}", r.termination);
         let e = csv
             .finish(&r.recorder)
-            .err()
-            .expect("writes to /dev/full fail");
+            .expect_err("writes to /dev/full fail");
         assert!(e.to_string().contains("/dev/full"), "{e}");
     }
 }

@@ -403,18 +403,30 @@ impl Active {
 mod tests {
     use super::*;
 
+    /// A one-joint recorder of `rows` rows of distinct values over many magnitudes (the
+    /// formatting itself is tested elsewhere).
+    fn recorder_of(rows: usize) -> Recorder {
+        let mut rec = Recorder::new(1, &[], false, rows, true);
+        rec.data = (0..rec.width * rows)
+            .map(|i| (i as f64 * 0.37 - 1e3) * 1.1_f64.powi(i as i32 % 40))
+            .collect();
+        rec
+    }
+
+    /// A fresh directory of this process and the CSV path in it.
+    fn scratch(tag: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+        let dir = std::env::temp_dir().join(format!("frenet-csv-{tag}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("timeseries.csv");
+        (dir, path)
+    }
+
     #[test]
     fn the_rows_left_at_the_end_are_written_in_rounds_as_after_the_run() {
         // Several rounds of blocks and a short last one, after a block streamed during "the run".
         let rows = 5 * TAIL_BLOCK_ROWS + 17;
-        let mut rec = Recorder::new(1, &[], false, rows, true);
-        // Distinct values over many magnitudes (the formatting itself is tested elsewhere).
-        rec.data = (0..rec.width * rows)
-            .map(|i| (i as f64 * 0.37 - 1e3) * 1.1_f64.powi(i as i32 % 40))
-            .collect();
-        let dir = std::env::temp_dir().join(format!("frenet-csv-rounds-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("timeseries.csv");
+        let rec = recorder_of(rows);
+        let (dir, path) = scratch("rounds");
         let mut stream = CsvStream::create(&path).unwrap();
         assert!(!stream.begin(rec.names(), rows));
         stream.offer(&rec.data[..rec.width * 300]);
@@ -432,13 +444,8 @@ mod tests {
         // Rows pushed as fast as they can be: blocks queue up while the thread formats, and
         // are handed over as its queue frees (or left for `finish`).
         let rows = 20 * MAX_BLOCK_ROWS + 5;
-        let mut rec = Recorder::new(1, &[], false, rows, true);
-        rec.data = (0..rec.width * rows)
-            .map(|i| (i as f64 * 0.37 - 1e3) * 1.1_f64.powi(i as i32 % 40))
-            .collect();
-        let dir = std::env::temp_dir().join(format!("frenet-csv-queue-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("timeseries.csv");
+        let rec = recorder_of(rows);
+        let (dir, path) = scratch("queue");
         let mut stream = CsvStream::create_file_only(&path).unwrap();
         assert!(stream.begin(rec.names(), rows));
         let mut queued_while_busy = false;

@@ -193,31 +193,46 @@ fn the_orientation_task_steps_without_allocating_for_every_law_that_takes_it() {
     }
 }
 
+/// The allocations of a paper run of `duration` s streaming its CSV into `dir` (file-only or
+/// not), and the rows the file got.
+fn streamed_run_allocations(dir: &std::path::Path, duration: f64, file_only: bool) -> (u64, usize) {
+    use frenet_sim::csv_stream::CsvStream;
+    let set = frenet_sim::Override::parse(&format!("simulation.duration={duration:?}")).unwrap();
+    let s = Scenario::paper_with(&[set]).unwrap();
+    let mut sim = s.simulation();
+    let path = dir.join("t.csv");
+    let mut csv = if file_only {
+        CsvStream::create_file_only(&path)
+    } else {
+        CsvStream::create(&path)
+    }
+    .unwrap();
+    let mut result = None;
+    let n = allocations_in(|| result = Some(sim.run_streaming(&mut csv, &mut |_| {})));
+    let result = result.unwrap();
+    assert!(
+        csv.rows_streamed() >= 256,
+        "{} rows streamed",
+        csv.rows_streamed()
+    );
+    assert_eq!(
+        result.recorder.rows() == 0,
+        file_only,
+        "a file-only run records nothing"
+    );
+    csv.finish(&result.recorder).unwrap();
+    let rows = std::fs::read_to_string(&path).unwrap().lines().count() - 1;
+    (n, rows)
+}
+
 #[test]
 fn a_run_writing_its_csv_as_it_goes_allocates_the_same_for_any_length() {
     // What a run allocates is set up before its first step: a run 4× longer, recording every
     // sample and handing blocks of rows to the CSV thread, allocates exactly as often.
     let dir = std::env::temp_dir().join(format!("frenet-alloc-csv-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let count = |duration: f64| {
-        let set =
-            frenet_sim::Override::parse(&format!("simulation.duration={duration:?}")).unwrap();
-        let s = Scenario::paper_with(&[set]).unwrap();
-        let mut sim = s.simulation();
-        let mut csv = frenet_sim::csv_stream::CsvStream::create(&dir.join("t.csv")).unwrap();
-        let mut result = None;
-        let n = allocations_in(|| result = Some(sim.run_streaming(&mut csv, &mut |_| {})));
-        let rows = result.as_ref().unwrap().recorder.rows();
-        assert!(
-            csv.rows_streamed() >= 256,
-            "{} rows streamed",
-            csv.rows_streamed()
-        );
-        csv.finish(&result.unwrap().recorder).unwrap();
-        (n, rows)
-    };
-    let (short, short_rows) = count(1.0);
-    let (long, long_rows) = count(4.0);
+    let (short, short_rows) = streamed_run_allocations(&dir, 1.0, false);
+    let (long, long_rows) = streamed_run_allocations(&dir, 4.0, false);
     assert_eq!((short_rows, long_rows), (1001, 4001));
     assert_eq!(short, long, "allocations: {short} in 1 s, {long} in 4 s");
     std::fs::remove_dir_all(&dir).unwrap();
@@ -229,23 +244,8 @@ fn a_file_only_csv_run_allocates_only_its_reserved_blocks_more_when_longer() {
     // the first step: 4001 rows reserve 9, 1001 rows 3. Nothing else depends on the length.
     let dir = std::env::temp_dir().join(format!("frenet-alloc-csv-only-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let count = |duration: f64| {
-        let set =
-            frenet_sim::Override::parse(&format!("simulation.duration={duration:?}")).unwrap();
-        let s = Scenario::paper_with(&[set]).unwrap();
-        let mut sim = s.simulation();
-        let path = dir.join("t.csv");
-        let mut csv = frenet_sim::csv_stream::CsvStream::create_file_only(&path).unwrap();
-        let mut result = None;
-        let n = allocations_in(|| result = Some(sim.run_streaming(&mut csv, &mut |_| {})));
-        let result = result.unwrap();
-        assert_eq!(result.recorder.rows(), 0);
-        csv.finish(&result.recorder).unwrap();
-        let rows = std::fs::read_to_string(&path).unwrap().lines().count() - 1;
-        (n, rows)
-    };
-    let (short, short_rows) = count(1.0);
-    let (long, long_rows) = count(4.0);
+    let (short, short_rows) = streamed_run_allocations(&dir, 1.0, true);
+    let (long, long_rows) = streamed_run_allocations(&dir, 4.0, true);
     assert_eq!((short_rows, long_rows), (1001, 4001));
     assert_eq!(
         long - short,

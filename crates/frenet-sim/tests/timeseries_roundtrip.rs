@@ -194,28 +194,38 @@ fn scratch(tag: &str) -> std::path::PathBuf {
     dir
 }
 
+/// The runs the CSV streams are tested on: (tag, scenario, whether it stops early). 5001 rows
+/// (several full blocks, some queued while the thread is busy, a partial one left), 101 rows
+/// (fewer than a block), and a run that ends early (a stop in the middle of a block).
+fn stream_cases() -> Vec<(&'static str, frenet_sim::Scenario, bool)> {
+    let stop = (
+        "step = 0.001",
+        "step = 0.001\n[simulation.limits]\nmax_q_dot = 0.3",
+    );
+    vec![
+        (
+            "5s",
+            common::scenario(&[("duration = 30.0", "duration = 5.0")]),
+            false,
+        ),
+        (
+            "short",
+            common::scenario(&[("duration = 30.0", "duration = 0.1")]),
+            false,
+        ),
+        (
+            "early",
+            common::scenario(&[("duration = 30.0", "duration = 2.0"), stop]),
+            true,
+        ),
+    ]
+}
+
 #[test]
 fn a_csv_written_during_the_run_is_the_one_written_after_it() {
     use frenet_sim::csv_stream::CsvStream;
     let dir = scratch("stream");
-    // 2001 rows (blocks handed over, a partial block left), 101 rows (fewer than a block), and
-    // a run that ends early (a stop in the middle of a block).
-    let cases = [
-        ("2s", "duration = 2.0", None),
-        ("short", "duration = 0.1", None),
-        (
-            "early",
-            "duration = 2.0",
-            Some((
-                "step = 0.001",
-                "step = 0.001\n[simulation.limits]\nmax_q_dot = 0.3",
-            )),
-        ),
-    ];
-    for (tag, duration, stop) in cases {
-        let mut edits = vec![("duration = 30.0", duration)];
-        edits.extend(stop);
-        let s = common::scenario(&edits);
+    for (tag, s, stop) in stream_cases() {
         let path = dir.join(format!("{tag}.csv"));
         let mut csv = CsvStream::create(&path).unwrap();
         let r = frenet_sim::simulate_streaming(&s, &mut csv, &mut |_| {});
@@ -224,7 +234,7 @@ fn a_csv_written_during_the_run_is_the_one_written_after_it() {
             assert!(csv.rows_streamed() >= 256, "{tag}: {}", csv.rows_streamed());
         }
         assert_eq!(csv.finish(&r.recorder).unwrap(), path);
-        if stop.is_some() {
+        if stop {
             assert!(!r.termination.is_completed(), "{tag}: {}", r.termination);
         }
         let mut after = Vec::new();
@@ -252,24 +262,7 @@ fn a_csv_written_during_the_run_is_the_one_written_after_it() {
 fn a_file_only_csv_stream_writes_the_rows_a_recorder_would_have_kept() {
     use frenet_sim::csv_stream::CsvStream;
     let dir = scratch("stream-file-only");
-    // 5001 rows (several full blocks, some queued while the thread is busy, a partial one
-    // left), 101 rows (less than a block), and a run that ends early.
-    let cases = [
-        ("5s", "duration = 5.0", None),
-        ("short", "duration = 0.1", None),
-        (
-            "early",
-            "duration = 2.0",
-            Some((
-                "step = 0.001",
-                "step = 0.001\n[simulation.limits]\nmax_q_dot = 0.3",
-            )),
-        ),
-    ];
-    for (tag, duration, stop) in cases {
-        let mut edits = vec![("duration = 30.0", duration)];
-        edits.extend(stop);
-        let s = common::scenario(&edits);
+    for (tag, s, stop) in stream_cases() {
         let path = dir.join(format!("{tag}.csv"));
         let mut csv = CsvStream::create_file_only(&path).unwrap();
         let streamed_run = frenet_sim::simulate_streaming(&s, &mut csv, &mut |_| {});
@@ -283,7 +276,7 @@ fn a_file_only_csv_stream_writes_the_rows_a_recorder_would_have_kept() {
         // The same run recorded in memory, written after it.
         let recorded = simulate(&s, true, &mut |_| {});
         assert_eq!(streamed_run.termination, recorded.termination, "{tag}");
-        if stop.is_some() {
+        if stop {
             assert!(!recorded.termination.is_completed(), "{tag}");
         }
         let mut after = Vec::new();

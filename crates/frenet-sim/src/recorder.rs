@@ -59,9 +59,15 @@ pub fn row_into(t: f64, x: &[f64], cl: &ClosedLoop, mut put: impl FnMut(f64)) {
     cl.u_applied.iter().for_each(|&v| put(v));
     // R̃ against R̃(0) (the drift) and against the reference R_0 (the error, log map, SF axes).
     let r_rel = cl.r_rel();
-    let drift = frenet_control::orientation::log_vee(&(r_rel * cl.r_rel0.transpose())).norm();
-    let e_o =
-        frenet_control::orientation::log_vee(&(r_rel * cl.orientation_reference().transpose()));
+    let r_ref = cl.orientation_reference();
+    let e_o = frenet_control::orientation::log_vee(&(r_rel * r_ref.transpose()));
+    // Without a given R_0 the reference is R̃(0): the drift is the error's angle (one log map
+    // per row, not two).
+    let drift = if r_ref == cl.r_rel0 {
+        e_o.norm()
+    } else {
+        frenet_control::orientation::log_vee(&(r_rel * cl.r_rel0.transpose())).norm()
+    };
     for v in [drift, e_o[0], e_o[1], e_o[2]] {
         put(v);
     }

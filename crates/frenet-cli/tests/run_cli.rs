@@ -446,3 +446,38 @@ fn the_paper_column_only_for_a_reproduction_of_the_paper() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_run_without_figures_writes_the_csv_a_run_with_figures_writes() {
+    // Without figures the rows live only in the CSV stream's blocks (docs/outputs.md); with
+    // them in the recorder too. The files are the same, for a run that completes (several
+    // blocks and a partial one) and for one that a joint-speed guard stops in its first block.
+    let dir = scratch("file-only");
+    let stop = "simulation.limits.max_q_dot=0.3";
+    for (tag, extra) in [("complete", None), ("early", Some(stop))] {
+        let mut csvs = Vec::new();
+        for plots in [true, false] {
+            let out = dir.join(format!("{tag}-{plots}"));
+            let out_s = out.display().to_string();
+            let mut args = vec!["run", "--out", &out_s, "--duration", "3", "-q"];
+            if !plots {
+                args.push("--no-plots");
+            }
+            if let Some(set) = extra {
+                args.extend(["--set", set]);
+            }
+            let (r, _) = frenet(&args);
+            assert_eq!(r.unwrap(), if extra.is_some() { 3 } else { 0 }, "{tag}");
+            assert_eq!(out.join("e_d.svg").exists(), plots, "{tag}");
+            csvs.push(std::fs::read(out.join("timeseries.csv")).unwrap());
+        }
+        let rows = csvs[0].iter().filter(|&&b| b == b'\n').count() - 1;
+        if extra.is_some() {
+            assert!((2..3001).contains(&rows), "{tag}: {rows} rows");
+        } else {
+            assert_eq!(rows, 3001, "{tag}");
+        }
+        assert!(csvs[0] == csvs[1], "{tag}: the CSVs differ");
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

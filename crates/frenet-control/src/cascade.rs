@@ -163,7 +163,8 @@ impl Controller for Cascade {
     }
 
     /// e_q advances with the end-of-step velocity when it is known (see the trait), K by
-    /// explicit Euler.
+    /// explicit Euler. Inlined: the simulator's step calls it statically for the paper's law.
+    #[inline(always)]
     fn advance(
         &mut self,
         out: &ControlOutput,
@@ -189,6 +190,8 @@ impl Controller for Cascade {
     }
 
     /// u = −K(K_d(q̇ − q̇_ref) + K_p e_q): D = K·K_d, u_rest = K·K_d·q̇_ref − K·K_p·e_q.
+    /// Inlined, as `advance`.
+    #[inline(always)]
     fn velocity_feedback(&self, states: &[f64], _out: &ControlOutput, fb: &mut VelocityFeedback) {
         let n = self.joints();
         let (e_q, k) = (&states[..n], states[n]);

@@ -17,8 +17,10 @@ pub fn min_eigenvalue(a: &Mat3) -> f64 {
         - a[(1, 2)] * a[(2, 1)];
     let c0 = a.determinant();
     if c0 > 0.0 && c1 > 0.0 && c2 > 0.0 && c0.is_finite() {
-        let mut l = 0.0_f64;
-        for _ in 0..12 {
+        // The first Newton step from 0 lands exactly on c₀/c₁ (p(0) = c₀, p'(0) = −c₁, both
+        // exact in floating point), so start there: the same iterates, one division fewer.
+        let mut l = c0 / c1;
+        for _ in 0..11 {
             let p = ((c2 - l) * l - c1) * l + c0;
             let dp = (2.0 * c2 - 3.0 * l) * l - c1;
             // Newton from below needs p' < 0; stop on anything else, NaN included.
@@ -109,6 +111,46 @@ mod tests {
         assert_eq!(inverse(&Mat3::zeros()), None);
         assert_eq!(inverse(&(Mat3::identity() * 1e-200)), None);
         assert_eq!(inverse(&(Mat3::identity() * f64::NAN)), None);
+    }
+
+    /// Newton from λ = 0 with no shortcut (the first step computed, not assumed).
+    fn newton_from_zero(a: &Mat3) -> Option<f64> {
+        let c2 = a[(0, 0)] + a[(1, 1)] + a[(2, 2)];
+        let c1 = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(1, 0)] + a[(0, 0)] * a[(2, 2)]
+            - a[(0, 2)] * a[(2, 0)]
+            + a[(1, 1)] * a[(2, 2)]
+            - a[(1, 2)] * a[(2, 1)];
+        let c0 = a.determinant();
+        let mut l = 0.0_f64;
+        for _ in 0..12 {
+            let p = ((c2 - l) * l - c1) * l + c0;
+            let dp = (2.0 * c2 - 3.0 * l) * l - c1;
+            if dp.is_nan() || dp >= 0.0 {
+                return None;
+            }
+            let step = -p / dp;
+            l += step;
+            if step.abs() <= 4.0 * f64::EPSILON * l {
+                return Some(l);
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn starting_newton_at_c0_over_c1_takes_the_same_iterates_as_starting_at_zero() {
+        // Well and badly conditioned positive definite matrices (scales 1e-8 … 1e4).
+        let mut next = uniform(0x51af_d7ed_558c_cd11);
+        let mut checked = 0;
+        for i in 0..2000 {
+            let m = Mat3::from_fn(|_, _| next());
+            let a = m * m.transpose() * 10f64.powi(i % 13 - 8);
+            if let Some(reference) = newton_from_zero(&a) {
+                assert_eq!(min_eigenvalue(&a).to_bits(), reference.to_bits(), "{a}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 1900, "only {checked} matrices converged");
     }
 
     #[test]

@@ -502,6 +502,43 @@ mod tests {
     }
 
     #[test]
+    fn bands_of_adjacent_and_separated_columns_each_read_their_own() {
+        // Two joints: a bounded per-joint signal, an unbounded one, then two bounded scalars
+        // and a bounded per-joint one: each band reads its own column.
+        let signals = [
+            Signal::new("a", true, "1", "").with_bound(vec![0.5, 0.6]),
+            Signal::new("b", true, "1", ""),
+            Signal::new("c", false, "1", "").with_bound(vec![0.7]),
+            Signal::new("d", false, "1", "").with_bound(vec![0.8]),
+            Signal::new("e", true, "1", "").with_bound(vec![0.9, 1.0]),
+        ];
+        let none = [None, None];
+        let mut m = Metrics::new(2, &signals, &none, &none, &[(None, None); 2]);
+        let value = |t: f64, c: usize| (1.3 + 0.2 * c as f64) * ((c + 2) as f64 * t).sin();
+        let times: Vec<f64> = (0..=3000).map(|i| i as f64 * 1e-3).collect();
+        for &t in &times {
+            let v: Vec<f64> = (0..8).map(|c| value(t, c)).collect();
+            m.add(t, 1e-3, 0.0, &v, &[0.0; 2], &[0.0; 2], 1.0);
+        }
+        m.finish(&[0.0; 8]);
+        let banded = [0, 1, 4, 5, 6, 7];
+        let bounds = [0.5, 0.6, 0.7, 0.8, 0.9, 1.0];
+        let names = ["a1", "a2", "c", "d", "e1", "e2"];
+        assert_eq!(m.bands.len(), 6);
+        for (j, b) in m.bands.iter().enumerate() {
+            let c = banded[j];
+            assert_eq!((b.column.as_str(), b.bound), (names[j], bounds[j]));
+            let max = times.iter().map(|&t| value(t, c).abs()).fold(0.0, f64::max);
+            let last = times.iter().rev().find(|&&t| value(t, c).abs() > bounds[j]);
+            assert_eq!(b.max_abs, max, "{}", b.column);
+            assert_eq!(b.last_exceeded, last.copied(), "{}", b.column);
+            let after_1s = times.iter().filter(|&&t| t >= 1.0);
+            let max_1s = after_1s.map(|&t| value(t, c).abs()).fold(0.0, f64::max);
+            assert_eq!(b.after[1].max, Some(max_1s), "{}", b.column);
+        }
+    }
+
+    #[test]
     fn a_window_without_samples_is_null_not_zero() {
         let mut m = Metrics::new(1, &[], &[None], &[None], &[(None, None)]);
         m.add(0.0, 0.0, 0.01, &[], &[0.0], &[0.0], 1.0);

@@ -42,19 +42,22 @@ fn fixed<const N: usize>(
     out: &mut [f64],
 ) -> bool {
     let (m, q_dot, r, nle, d) = (&m[..N * N], &q_dot[..N], &r[..N], &nle[..N], &d[..N]);
-    // a[j][i] = A_ij (column j), b = M q̇ + h (r − n).
-    let mut a = [[0.0; N]; N];
+    // a[j][i] = A_ij (column j), b = M q̇ + h (r − n). Built column by column rather than
+    // zeroed first: the zeroing was a call of memset per step.
+    let mut a: [[f64; N]; N] = core::array::from_fn(|j| {
+        let mut col: [f64; N] = core::array::from_fn(|i| m[j * N + i]);
+        col[j] += h * d[j];
+        col
+    });
     let mut b = [0.0; N];
     for i in 0..N {
         b[i] = h * (r[i] - nle[i]);
     }
     for j in 0..N {
         let col = &m[j * N..j * N + N];
-        a[j].copy_from_slice(col);
         for i in 0..N {
             b[i] += col[i] * q_dot[j];
         }
-        a[j][j] += h * d[j];
     }
     if !cholesky_solve(&mut a, &mut b) {
         return false;

@@ -2,7 +2,8 @@
 # A/B wall-time comparison of two `frenet` binaries, as docs/bench.md prescribes: the binaries
 # alternate round by round (so a change of load hits both), each round runs
 # `frenet bench [SCENARIO] --runs 3 --json`, and the verdict is the median over rounds of the
-# per-round ratio B/A for the tick, the step and the 30 s run (min of its runs).
+# per-round ratio B/A for the tick, the step and the 30 s run (min of its runs), each with a
+# 90 % bootstrap interval of that median.
 #
 #   tools/ab-bench.sh [-n ROUNDS] [-s SCENARIO] BINARY_A BINARY_B
 #
@@ -38,7 +39,7 @@ for ((r = 1; r <= rounds; r++)); do
   done
 done
 python3 - "$out" "$rounds" "$a" "$b" <<'PY'
-import json, statistics, sys
+import json, random, statistics, sys
 out, rounds, a, b = sys.argv[1], int(sys.argv[2]), sys.argv[3], sys.argv[4]
 
 def kernels(path):
@@ -56,7 +57,13 @@ for r in range(1, rounds + 1):
         ratios[k].append(kb[k] / ka[k])
     print(f"{r:5d}   {ka['tick']:6.0f} / {kb['tick']:6.0f}   {ka['step']:7.0f} / {kb['step']:7.0f}"
           f"   {ka['run'] / 1e6:7.2f} / {kb['run'] / 1e6:7.2f}")
+# A 90 % bootstrap interval of each median (fixed seed: the same rounds print the same
+# interval), so that a reading near a target says whether it is within the noise.
+rng = random.Random(20261221)
 for k, v in ratios.items():
     med = statistics.median(v)
-    print(f"{k:5s} B/A median of {len(v)} per-round ratios: {med:.4f} ({(med - 1) * 100:+.1f} %)")
+    boot = sorted(statistics.median(rng.choices(v, k=len(v))) for _ in range(2000))
+    lo, hi = boot[100], boot[1899]
+    print(f"{k:5s} B/A median of {len(v)} per-round ratios: {med:.4f} ({(med - 1) * 100:+.1f} %),"
+          f" 90 % interval {(lo - 1) * 100:+.1f} … {(hi - 1) * 100:+.1f} %")
 PY

@@ -395,6 +395,10 @@ impl Metrics {
     }
 
     /// Adds one evaluation at time t that holds for `dt` (0 for the last one). Allocation-free.
+    ///
+    /// # Panics
+    /// If `signals`, `u` or `q` are shorter than the signal columns and joints given to
+    /// [`Metrics::new`].
     pub fn add(
         &mut self,
         t: f64,
@@ -404,6 +408,40 @@ impl Metrics {
         u: &[f64],
         q: &[f64],
         sigma_min: f64,
+    ) {
+        // The paper's arm and law (7 joints, 3·7 + 2 signals, 8 bands) with lengths known at
+        // compile time: the short loops unroll, with no remainder loops and bounds checks.
+        // The same code, so the same results, as the general branch.
+        if u.len() == 7 && q.len() == 7 && signals.len() == 23 && self.acc.band_index.len() == 8 {
+            self.add_with_lengths(
+                t,
+                dt,
+                e_d_norm,
+                &signals[..23],
+                &u[..7],
+                &q[..7],
+                sigma_min,
+                8,
+            );
+        } else {
+            let nb = self.acc.band_index.len();
+            self.add_with_lengths(t, dt, e_d_norm, signals, u, q, sigma_min, nb);
+        }
+    }
+
+    /// [`Metrics::add`] for `nb` bands (inlined into both of its branches).
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn add_with_lengths(
+        &mut self,
+        t: f64,
+        dt: f64,
+        e_d_norm: f64,
+        signals: &[f64],
+        u: &[f64],
+        q: &[f64],
+        sigma_min: f64,
+        nb: usize,
     ) {
         // The span [WINDOWS[k], WINDOWS[k + 1]) this sample falls in, if any (see `finish`).
         let span = WINDOWS.iter().rposition(|&w| t >= w);
@@ -418,7 +456,6 @@ impl Metrics {
         }
         let a = &mut self.acc;
         // One pass over the bands; within a span also its max and Σ value² (see `finish`).
-        let nb = a.band_index.len();
         let k = span.unwrap_or(0);
         let (span_max, span_sq) = (
             &mut a.band_span_max[k * nb..(k + 1) * nb],
@@ -430,7 +467,7 @@ impl Metrics {
             &mut a.band_last_exceeded[..nb],
         );
         let in_span = span.is_some();
-        for (j, &i) in a.band_index.iter().enumerate() {
+        for (j, &i) in a.band_index[..nb].iter().enumerate() {
             let e = signals[i].abs();
             max_abs[j] = max_of(max_abs[j], e);
             last[j] = if e > bound[j] { t } else { last[j] };
@@ -439,9 +476,10 @@ impl Metrics {
                 span_sq[j] += e * e;
             }
         }
-        min_max_into(&mut a.sig_min, &mut a.sig_max, signals);
-        min_max_into(&mut a.u_min, &mut a.u_max, u);
-        min_max_into(&mut a.q_min, &mut a.q_max, q);
+        let (ns, n) = (signals.len(), u.len());
+        min_max_into(&mut a.sig_min[..ns], &mut a.sig_max[..ns], signals);
+        min_max_into(&mut a.u_min[..n], &mut a.u_max[..n], u);
+        min_max_into(&mut a.q_min[..n], &mut a.q_max[..n], &q[..n]);
         self.u_squared_integral += u.iter().map(|x| x * x).sum::<f64>() * dt;
         if sigma_min < self.sigma_min {
             self.sigma_min = sigma_min;
@@ -536,6 +574,72 @@ mod tests {
             let max_1s = after_1s.map(|&t| value(t, c).abs()).fold(0.0, f64::max);
             assert_eq!(b.after[1].max, Some(max_1s), "{}", b.column);
         }
+    }
+
+    #[test]
+    fn the_paper_shaped_branch_equals_a_direct_computation() {
+        // 7 joints, signals of widths 7 + 7 + 7 + 1 + 1 with 8 bounded columns: the branch of
+        // `add` with lengths known at compile time.
+        let n = 7;
+        let band: Vec<f64> = (0..n).map(|i| 0.3 + 0.1 * i as f64).collect();
+        let signals = [
+            Signal::new("a", true, "1", ""),
+            Signal::new("b", true, "1", "").with_bound(band),
+            Signal::new("c", true, "1", ""),
+            Signal::new("d", false, "1", "").with_bound(vec![0.6]),
+            Signal::new("e", false, "1", ""),
+        ];
+        let none = vec![None; n];
+        let mut m = Metrics::new(n, &signals, &none, &none, &vec![(None, None); n]);
+        assert_eq!((m.signals.len(), m.bands.len()), (23, 8));
+        // Column c of step t: signals 0..23, u 23..30, q 30..37.
+        let value = |t: f64, c: usize| (0.5 + 0.05 * c as f64) * ((c + 1) as f64 * 1.3 * t).sin();
+        let steps: Vec<f64> = (0..=2500).map(|i| i as f64 * 1e-3).collect();
+        let row = |t: f64, at: usize, len: usize| -> Vec<f64> {
+            (at..at + len).map(|c| value(t, c)).collect()
+        };
+        for &t in &steps {
+            let (v, u, q) = (row(t, 0, 23), row(t, 23, n), row(t, 30, n));
+            m.add(t, 1e-3, 0.01, &v, &u, &q, 1.0);
+        }
+        m.finish(&row(2.5, 0, 23));
+        let min = |c: usize| {
+            steps
+                .iter()
+                .map(|&t| value(t, c))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let max = |c: usize| {
+            steps
+                .iter()
+                .map(|&t| value(t, c))
+                .fold(f64::NEG_INFINITY, f64::max)
+        };
+        for (c, s) in m.signals.iter().enumerate() {
+            assert_eq!((s.min, s.max), (min(c), max(c)), "{}", s.column);
+        }
+        for i in 0..n {
+            assert_eq!(
+                (m.torque[i].min, m.torque[i].max),
+                (min(23 + i), max(23 + i))
+            );
+            assert_eq!(
+                (m.joints[i].min, m.joints[i].max),
+                (min(30 + i), max(30 + i))
+            );
+        }
+        let banded: Vec<usize> = (7..14).chain([21]).collect();
+        for (b, &c) in m.bands.iter().zip(&banded) {
+            let abs = |t: f64| value(t, c).abs();
+            assert_eq!(b.max_abs, steps.iter().map(|&t| abs(t)).fold(0.0, f64::max));
+            let last = steps.iter().rev().find(|&&t| abs(t) > b.bound).copied();
+            assert_eq!(b.last_exceeded, last, "{}", b.column);
+        }
+        let u2: f64 = steps
+            .iter()
+            .map(|&t| row(t, 23, n).iter().map(|x| x * x).sum::<f64>() * 1e-3)
+            .sum();
+        assert!((m.u_squared_integral - u2).abs() < 1e-12 * u2);
     }
 
     #[test]

@@ -334,19 +334,31 @@ impl Runner<'_> {
     }
 
     /// The fast path of [`Runner::check_state`]: one branch-free pass per part of the state
-    /// (they vectorize); which test failed is sorted out only when one does.
+    /// (they vectorize); which test failed is sorted out only when one does. For the paper's
+    /// arm and law (7 joints, e_q and K: x of length 23) the lengths are compile-time constants
+    /// and the passes unroll; the same code, so the same verdict, as the general branch.
     #[inline]
     fn state_is_fine(&self, x: &[f64], cl: &ClosedLoop) -> bool {
         let l = cl.layout;
+        if l.n == 7 && l.n_states == 8 && x.len() == 23 && self.joint_bounds.len() == 7 {
+            self.state_is_fine_with(&x[..23], 7, 8)
+        } else {
+            self.state_is_fine_with(x, l.n, l.n_states)
+        }
+    }
+
+    /// [`Runner::state_is_fine`] for x = (q, q̇, the law's `n_states` states, s) of n joints.
+    #[inline(always)]
+    fn state_is_fine_with(&self, x: &[f64], n: usize, n_states: usize) -> bool {
         let max_q_dot = self.limits.max_q_dot;
         // |v| ≤ limit is false for NaN, so these also catch non-finite q̇ and q.
-        let mut fine = x[l.q_dot()]
+        let mut fine = x[n..2 * n]
             .iter()
             .fold(true, |ok, v| ok & (v.abs() <= max_q_dot));
-        let rest = &x[l.states().start..];
+        let rest = &x[2 * n..2 * n + n_states + 1];
         fine &= rest.iter().fold(true, |ok, v| ok & v.is_finite());
-        fine &= x[l.s()] <= self.s_end + 1e-9;
-        let q = x[l.q()].iter().zip(&self.joint_bounds);
+        fine &= x[2 * n + n_states] <= self.s_end + 1e-9;
+        let q = x[..n].iter().zip(&self.joint_bounds[..n]);
         if self.limits.stop_at_joint_limits {
             fine & q.fold(true, |ok, (&q, &(lo, hi))| ok & (q >= lo) & (q <= hi))
         } else {
@@ -447,10 +459,20 @@ impl Runner<'_> {
                 ),
             );
         }
-        // One branch-free test per joint on the fast path (|u| ≤ l is false for NaN); the cause
-        // is sorted out only when it fails.
-        let torques = o.u.as_slice().iter().zip(&self.torque_stop);
-        if torques.fold(true, |ok, (u, l)| ok & (u.abs() <= *l)) {
+        // One branch-free test per joint on the fast path (|u| ≤ l is false for NaN), unrolled
+        // for 7 joints; the cause is sorted out only when it fails.
+        let within = |u: &[f64], stop: &[f64]| {
+            u.iter()
+                .zip(stop)
+                .fold(true, |ok, (u, l)| ok & (u.abs() <= *l))
+        };
+        let (u, limit) = (o.u.as_slice(), self.torque_stop.as_slice());
+        let fine = if u.len() == 7 && limit.len() == 7 {
+            within(&u[..7], &limit[..7])
+        } else {
+            within(u, limit)
+        };
+        if fine {
             return None;
         }
         if let Some(i) =

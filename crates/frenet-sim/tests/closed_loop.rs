@@ -324,3 +324,71 @@ fn a_run_that_ends_at_t0_reports_empty_windows_as_null() {
         );
     }
 }
+
+#[test]
+fn the_speed_and_torque_guards_stop_at_the_first_step_beyond_their_bound() {
+    // The paper's arm and law, whose state and torque checks run with lengths known at compile
+    // time: each guard must stop the run at the first step (recorded every step here) where a
+    // joint's |q̇| or |u| passes its bound, found from the unguarded run's own columns.
+    let every_step = [
+        ("duration = 30.0", "duration = 0.2"),
+        ("every = 0.001", "every = 0.001"),
+    ];
+    let free = simulate(&scenario(&every_step), true, &mut |_| {});
+    assert_eq!(free.termination.kind, TerminationKind::Completed);
+    let t = column(&free, "t");
+    let first_beyond = |prefix: &str, bound: f64| {
+        let cols: Vec<Vec<f64>> = (1..=7)
+            .map(|i| column(&free, &format!("{prefix}{i}")))
+            .collect();
+        (0..t.len())
+            .find(|&k| cols.iter().any(|c| c[k].abs() > bound))
+            .map(|k| t[k])
+    };
+    let max_abs = |prefix: &str| {
+        (1..=7)
+            .flat_map(|i| column(&free, &format!("{prefix}{i}")))
+            .fold(0.0, |m: f64, v| m.max(v.abs()))
+    };
+    // Bounds at half the run's largest |q̇| and |u|: passed after the start, not at it.
+    let q_dot_bound = 0.5 * max_abs("q_dot");
+    let guarded = |limits: &str| {
+        let mut edits = every_step.to_vec();
+        edits.push(("[output]", limits));
+        simulate(&scenario(&edits), false, &mut |_| {})
+    };
+    let r = guarded(&format!(
+        "[simulation.limits]\nmax_q_dot = {q_dot_bound:e}\n\n[output]"
+    ));
+    assert_eq!(
+        r.termination.kind,
+        TerminationKind::Diverged,
+        "{}",
+        r.termination
+    );
+    let expected = first_beyond("q_dot", q_dot_bound).unwrap();
+    assert!(expected > 0.0);
+    assert_eq!(r.termination.time, expected);
+    // The torque guard: |u_i| > torque_factor × the hard limit of joint i (Gen3: 105 N·m for
+    // joints 1–4, 52 N·m for 5–7); one factor, so the bound differs per joint.
+    let hard = [105.0, 105.0, 105.0, 105.0, 52.0, 52.0, 52.0];
+    let u: Vec<Vec<f64>> = (1..=7).map(|i| column(&free, &format!("u{i}"))).collect();
+    let peak_ratio = (0..7)
+        .map(|i| u[i].iter().fold(0.0, |m: f64, v| m.max(v.abs())) / hard[i])
+        .fold(0.0, f64::max);
+    let factor = 0.5 * peak_ratio;
+    let r = guarded(&format!(
+        "[simulation.limits]\ntorque_factor = {factor:e}\n\n[output]"
+    ));
+    assert_eq!(
+        r.termination.kind,
+        TerminationKind::TorqueLimit,
+        "{}",
+        r.termination
+    );
+    let expected = (0..t.len())
+        .find(|&k| (0..7).any(|i| u[i][k].abs() > factor * hard[i]))
+        .map(|k| t[k])
+        .unwrap();
+    assert_eq!(r.termination.time, expected);
+}

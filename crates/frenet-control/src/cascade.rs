@@ -53,6 +53,58 @@ impl Cascade {
         self.anti_windup = Some(u_max);
         self
     }
+
+    /// [`Controller::tick`] for `n` = [`Cascade::joints`] joints (inlined with n a constant
+    /// where the caller knows it).
+    #[inline(always)]
+    fn tick_with(&mut self, input: &ControlInput<'_>, out: &mut ControlOutput, n: usize) {
+        let st = &mut self.kinematic;
+        st.update_q_dot_ref(input);
+        st.report_into(out);
+        let states = &input.states[..n + 1];
+        let (e_q, k) = (&states[..n], states[n]);
+        // The signals q̇_ref | ė_q | e_q | ‖E‖ | K, and ė_q (eq. 16) written in the one loop that
+        // computes it, to the stage, ė_q's derivative slot and the signals (no copies after).
+        let (sig_q_dot_ref, rest) = out.signals[..3 * n + 2].split_at_mut(n);
+        let (sig_e_q_dot, rest) = rest.split_at_mut(n);
+        let (sig_e_q, sig_rest) = rest.split_at_mut(n);
+        let state_dot = &mut out.state_dot[..n + 1];
+        let e_q_dot = st.e_q_dot.as_mut_slice();
+        let q_dot_ref = st.q_dot_ref.as_slice();
+        e_q_dot_into(
+            input.q_dot,
+            q_dot_ref,
+            e_q_dot,
+            &mut state_dot[..n],
+            sig_e_q_dot,
+            sig_q_dot_ref,
+        );
+        sig_e_q.copy_from_slice(e_q);
+        let (e_norm, k_dot) =
+            self.dynamic
+                .eval_into(st.e_q_dot.as_slice(), e_q, k, &mut self.e, &mut out.u);
+        self.e_norm = e_norm;
+        self.k_dot = k_dot;
+        state_dot[n] = k_dot;
+        (sig_rest[0], sig_rest[1]) = (e_norm, k);
+        if let Some(u_max) = &self.anti_windup {
+            // u = −K(K_d ė_q + K_p e_q): integrating ė_q,i grows |u_i| when ė_q,i·u_i < 0.
+            let mut any = false;
+            for i in 0..n {
+                let (u, de) = (out.u[i], st.e_q_dot[i]);
+                let saturated = u.abs() >= u_max[i];
+                any |= saturated;
+                self.held[i] = saturated && de * u < 0.0;
+                if self.held[i] {
+                    out.state_dot[i] = 0.0;
+                }
+            }
+            if any && k_dot > 0.0 {
+                self.k_dot = 0.0;
+                out.state_dot[n] = 0.0;
+            }
+        }
+    }
 }
 
 impl Controller for Cascade {
@@ -113,52 +165,11 @@ impl Controller for Cascade {
     /// and inlined the input struct and the call's frame and argument set-up vanish.
     #[inline(always)]
     fn tick(&mut self, input: &ControlInput<'_>, out: &mut ControlOutput) {
-        let n = self.joints();
-        let st = &mut self.kinematic;
-        st.update_q_dot_ref(input);
-        st.report_into(out);
-        let states = &input.states[..n + 1];
-        let (e_q, k) = (&states[..n], states[n]);
-        // The signals q̇_ref | ė_q | e_q | ‖E‖ | K, and ė_q (eq. 16) written in the one loop that
-        // computes it, to the stage, ė_q's derivative slot and the signals (no copies after).
-        let (sig_q_dot_ref, rest) = out.signals[..3 * n + 2].split_at_mut(n);
-        let (sig_e_q_dot, rest) = rest.split_at_mut(n);
-        let (sig_e_q, sig_rest) = rest.split_at_mut(n);
-        let state_dot = &mut out.state_dot[..n + 1];
-        let e_q_dot = st.e_q_dot.as_mut_slice();
-        let q_dot_ref = st.q_dot_ref.as_slice();
-        e_q_dot_into(
-            input.q_dot,
-            q_dot_ref,
-            e_q_dot,
-            &mut state_dot[..n],
-            sig_e_q_dot,
-            sig_q_dot_ref,
-        );
-        sig_e_q.copy_from_slice(e_q);
-        let (e_norm, k_dot) =
-            self.dynamic
-                .eval_into(st.e_q_dot.as_slice(), e_q, k, &mut self.e, &mut out.u);
-        self.e_norm = e_norm;
-        self.k_dot = k_dot;
-        state_dot[n] = k_dot;
-        (sig_rest[0], sig_rest[1]) = (e_norm, k);
-        if let Some(u_max) = &self.anti_windup {
-            // u = −K(K_d ė_q + K_p e_q): integrating ė_q,i grows |u_i| when ė_q,i·u_i < 0.
-            let mut any = false;
-            for i in 0..n {
-                let (u, de) = (out.u[i], st.e_q_dot[i]);
-                let saturated = u.abs() >= u_max[i];
-                any |= saturated;
-                self.held[i] = saturated && de * u < 0.0;
-                if self.held[i] {
-                    out.state_dot[i] = 0.0;
-                }
-            }
-            if any && k_dot > 0.0 {
-                self.k_dot = 0.0;
-                out.state_dot[n] = 0.0;
-            }
+        // The paper's arm with n known at compile time: the short loops unroll and the copies
+        // need no call; the same code, so the same results, for any n.
+        match self.joints() {
+            7 => self.tick_with(input, out, 7),
+            n => self.tick_with(input, out, n),
         }
     }
 

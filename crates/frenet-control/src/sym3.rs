@@ -10,12 +10,7 @@ use crate::math::Mat3;
 /// functions (the per-tick path). When it does not settle within a few steps (nearly equal
 /// eigenvalues, or A not positive definite) the trigonometric closed form decides.
 pub fn min_eigenvalue(a: &Mat3) -> f64 {
-    let c2 = a[(0, 0)] + a[(1, 1)] + a[(2, 2)];
-    let c1 = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(1, 0)] + a[(0, 0)] * a[(2, 2)]
-        - a[(0, 2)] * a[(2, 0)]
-        + a[(1, 1)] * a[(2, 2)]
-        - a[(1, 2)] * a[(2, 1)];
-    let c0 = a.determinant();
+    let (c2, c1, c0) = invariants(a);
     if c0 > 0.0 && c1 > 0.0 && c2 > 0.0 && c0.is_finite() {
         // The first Newton step from 0 lands exactly on c₀/c₁ (p(0) = c₀, p'(0) = −c₁, both
         // exact in floating point), so start there: the same iterates, one division fewer.
@@ -35,6 +30,18 @@ pub fn min_eigenvalue(a: &Mat3) -> f64 {
         }
     }
     min_eigenvalue_closed_form(a)
+}
+
+/// (c₂, c₁, c₀) of p(λ) = det(A − λI) = −λ³ + c₂λ² − c₁λ + c₀: the trace, the sum of the
+/// principal 2×2 minors and the determinant.
+#[inline(always)]
+fn invariants(a: &Mat3) -> (f64, f64, f64) {
+    let c2 = a[(0, 0)] + a[(1, 1)] + a[(2, 2)];
+    let c1 = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(1, 0)] + a[(0, 0)] * a[(2, 2)]
+        - a[(0, 2)] * a[(2, 0)]
+        + a[(1, 1)] * a[(2, 2)]
+        - a[(1, 2)] * a[(2, 1)];
+    (c2, c1, a.determinant())
 }
 
 /// The smallest eigenvalue of a symmetric 3×3 matrix by the trigonometric closed form of
@@ -115,12 +122,7 @@ mod tests {
 
     /// Newton from λ = 0 with no shortcut (the first step computed, not assumed).
     fn newton_from_zero(a: &Mat3) -> Option<f64> {
-        let c2 = a[(0, 0)] + a[(1, 1)] + a[(2, 2)];
-        let c1 = a[(0, 0)] * a[(1, 1)] - a[(0, 1)] * a[(1, 0)] + a[(0, 0)] * a[(2, 2)]
-            - a[(0, 2)] * a[(2, 0)]
-            + a[(1, 1)] * a[(2, 2)]
-            - a[(1, 2)] * a[(2, 1)];
-        let c0 = a.determinant();
+        let (c2, c1, c0) = invariants(a);
         let mut l = 0.0_f64;
         for _ in 0..12 {
             let p = ((c2 - l) * l - c1) * l + c0;

@@ -3,6 +3,10 @@
 # `cargo test --workspace` alone is the quick core suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# CI's disk is shared and has been seen with under 1 GB free: say how much there is, and build
+# without incremental caches (they are half a fresh test build's 6.7 GB and only help rebuilds).
+df -h . | tail -1 | awk '{print "disk: " $4 " free of " $2}'
+export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
 cargo test --workspace --locked
 # The examples, which `cargo test` does not run: the paper case built in code (it must print the
 # paper's table digits) and a controller written outside the library, plugged into the simulator.

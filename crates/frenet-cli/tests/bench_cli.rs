@@ -132,3 +132,47 @@ fn bench_refuses_bad_arguments_with_a_clear_message() {
     let (r, _) = frenet(&["bench", "/nonexistent/scenario.toml"]);
     assert!(r.unwrap_err().to_string().contains("scenario.toml"));
 }
+
+/// `frenet bench` steps the loop `frenet run` executes: stepping a scenario's simulation with the
+/// bench's step to the end of its duration gives bit for bit the final (t, x) of the run, for
+/// the semi-implicit paper case and for the sampled experiment-like one (sensors, delay line).
+#[test]
+fn the_bench_steps_the_same_loop_as_the_run() {
+    use frenet_cli::cmd::{bench::bench_step, run::load_scenario};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let experiment = root.join("scenarios/paper-experiment-like.toml");
+    for (file, duration) in [(None, 0.8), (Some(experiment.as_path()), 0.8)] {
+        let scenario = load_scenario(file, Some(duration), &[]).unwrap();
+        let name = format!("{file:?}");
+        let mut ran = scenario.simulation();
+        let result = ran.run(false, &mut |_| {});
+        assert_eq!(
+            result.termination.kind,
+            frenet_sim::TerminationKind::Completed,
+            "{name}"
+        );
+        let mut stepped = scenario.simulation();
+        let period = stepped.period().expect("a fixed-step scenario");
+        let steps = (duration / period).round() as usize;
+        let mut restarts = 0;
+        for _ in 0..steps {
+            bench_step(&mut stepped, &mut restarts);
+        }
+        assert_eq!(
+            restarts, 0,
+            "{name}: the bench restarted within the duration"
+        );
+        assert!(steps > 100, "{name}: {steps} steps");
+        assert_eq!(stepped.t().to_bits(), ran.t().to_bits(), "{name}: t");
+        assert_eq!(stepped.x().len(), ran.x().len());
+        for (i, (a, b)) in stepped.x().iter().zip(ran.x()).enumerate() {
+            assert_eq!(a.to_bits(), b.to_bits(), "{name}: x[{i}] {a} against {b}");
+        }
+        // Not a trivial agreement: the state moved away from x(0).
+        stepped.restart();
+        assert!(
+            stepped.x().iter().zip(ran.x()).any(|(a, b)| a != b),
+            "{name}"
+        );
+    }
+}

@@ -188,6 +188,19 @@ pub fn run(args: BenchArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
     Ok(0)
 }
 
+/// The step `frenet bench` times: one [`Simulation::step`], the code `frenet run` steps with;
+/// restarts from x(0) at the end of the duration or after a failed step, counting restarts.
+pub fn bench_step(sim: &mut Simulation, restarts: &mut u64) {
+    if sim.t() >= sim.settings().duration - 1e-12 {
+        *restarts += 1;
+        sim.restart();
+    }
+    if sim.step().is_err() || !sim.x().iter().all(|v| v.is_finite()) {
+        *restarts += 1;
+        sim.restart();
+    }
+}
+
 /// Runs every measurement of `frenet bench` on a validated scenario.
 pub fn measure(scenario: &Scenario, runs: usize, calls: usize) -> BenchReport {
     let counted = frenet_alloc_count::is_installed();
@@ -203,21 +216,10 @@ pub fn measure(scenario: &Scenario, runs: usize, calls: usize) -> BenchReport {
     let mut ts = Vec::with_capacity(n_states);
     let mut xs = Vec::with_capacity(n_states * dim);
     let mut step_restarts = 0_u64;
-    // One full step; restarts from x(0) at the end of the duration or after a failed step.
-    let advance = |sim: &mut Simulation, restarts: &mut u64| {
-        if sim.t() >= sim.settings().duration - 1e-12 {
-            *restarts += 1;
-            sim.restart();
-        }
-        if sim.step().is_err() || !sim.x().iter().all(|v| v.is_finite()) {
-            *restarts += 1;
-            sim.restart();
-        }
-    };
     for _ in 0..n_states {
         ts.push(sim.t());
         xs.extend_from_slice(sim.x());
-        advance(&mut sim, &mut step_restarts);
+        bench_step(&mut sim, &mut step_restarts);
     }
     let state = |k: usize| {
         let k = k % n_states;
@@ -236,7 +238,7 @@ pub fn measure(scenario: &Scenario, runs: usize, calls: usize) -> BenchReport {
         if k == 0 {
             sim.restart();
         }
-        advance(&mut sim, &mut step_restarts);
+        bench_step(&mut sim, &mut step_restarts);
         std::hint::black_box(sim.x()[0]);
     });
 

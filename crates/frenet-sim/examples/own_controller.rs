@@ -97,7 +97,13 @@ fn main() -> anyhow::Result<()> {
     );
     println!(
         "max ‖e_d‖ after 1 s  {:.4} mm",
-        r.metrics.e_d_norm.after[1].max.unwrap_or(f64::NAN) * 1e3
+        r.metrics
+            .e_d_norm
+            .after(1.0)
+            .unwrap()
+            .max
+            .unwrap_or(f64::NAN)
+            * 1e3
     );
     println!("columns              {}", r.recorder.names().join(","));
     anyhow::ensure!(r.termination.is_completed(), "the run must complete");

@@ -41,21 +41,23 @@ fn main() -> anyhow::Result<()> {
     .q0(&q0)
     .build()?;
     let r = sim.run(false, &mut |_| {});
-    let after1 = r.metrics.e_d_norm.after[1];
+    let peak = format!("{:.4}", r.metrics.e_d_norm.peak * 1e3);
+    let after1 = r.metrics.e_d_norm.after(1.0).and_then(|w| w.max);
+    let after1 = format!("{:.4}", after1.unwrap_or(f64::NAN) * 1e3);
+    let k_end = r.metrics.signal("K").map_or(f64::NAN, |k| k.end);
+    let k_end = format!("{k_end:.4}");
     println!("termination          {}", r.termination);
     println!(
-        "peak ‖e_d‖           {:.4} mm at t = {:.3} s",
-        r.metrics.e_d_norm.peak * 1e3,
+        "peak ‖e_d‖           {peak} mm at t = {:.3} s",
         r.metrics.e_d_norm.peak_time
     );
-    println!(
-        "max ‖e_d‖ after 1 s  {:.4} mm",
-        after1.max.unwrap_or(f64::NAN) * 1e3
-    );
-    println!(
-        "K at the end         {:.4}",
-        r.metrics.signal("K").map_or(f64::NAN, |k| k.end)
-    );
+    println!("max ‖e_d‖ after 1 s  {after1} mm");
+    println!("K at the end         {k_end}");
     anyhow::ensure!(r.termination.is_completed(), "the paper case must complete");
+    // The digits `frenet run` prints for the scenario file (README): the same case, built here.
+    anyhow::ensure!(
+        (peak.as_str(), after1.as_str(), k_end.as_str()) == ("15.8785", "0.7149", "23.8601"),
+        "expected the paper case's 15.8785 mm, 0.7149 mm and K 23.8601"
+    );
     Ok(())
 }

@@ -92,6 +92,13 @@ pub struct PathErrorMetrics {
     pub peak_time: f64,
 }
 
+impl PathErrorMetrics {
+    /// max and RMS of ‖e_d‖ over t ≥ `from`, for `from` one of [`WINDOWS`] (None otherwise).
+    pub fn after(&self, from: f64) -> Option<&WindowStat> {
+        self.after.iter().find(|w| w.from == from)
+    }
+}
+
 /// |value| of one signal column against the bound its law claims (the paper's |ė_q,i| ≤
 /// 2λ/K_d,i, ‖E‖ ≤ λ).
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -232,7 +232,14 @@ fn sampled_1khz_controller_diverges_on_the_bare_model_and_is_stable_with_armatur
         with_armature.termination
     );
     assert!(
-        with_armature.metrics.e_d_norm.after[1].max.unwrap() < 5e-3,
+        with_armature
+            .metrics
+            .e_d_norm
+            .after(1.0)
+            .unwrap()
+            .max
+            .unwrap()
+            < 5e-3,
         "{:?}",
         with_armature.metrics.e_d_norm
     );

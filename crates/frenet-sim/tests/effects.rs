@@ -229,9 +229,9 @@ fn the_experiment_like_scenario_runs_30_s_without_divergence() {
     let r = simulate(&s, false, &mut |_| {});
     assert!(r.termination.is_completed(), "{}", r.termination);
     assert!(
-        r.metrics.e_d_norm.after[1].max.unwrap() < 2e-3,
+        r.metrics.e_d_norm.after(1.0).unwrap().max.unwrap() < 2e-3,
         "{:?}",
-        r.metrics.e_d_norm.after[1]
+        r.metrics.e_d_norm.after(1.0).unwrap()
     );
 }
 

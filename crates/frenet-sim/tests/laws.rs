@@ -139,7 +139,8 @@ fn computed_torque_at_the_semi_implicit_step_converges_at_first_order() {
     };
     let (de_1ms, _, e_max) = deviation("step = 0.001");
     let (de_half, _, _) = deviation("step = 0.0005");
-    // The 1 kHz step's bound: 4.1 % of the peak joint error was measured (ω h = 0.01).
+    // The 1 kHz step's bound: 4.1 % of the peak joint error was measured (ω h = 0.01); 5 % is
+    // that with a margin (empirical, docs/scenario.md), the first order below is the property.
     assert!(
         de_1ms < 0.05 * e_max,
         "|e_q − closed form| = {de_1ms:e} rad, peak {e_max:e}"
@@ -243,7 +244,7 @@ fn pid_holds_the_path_and_every_law_completes_the_paper_case() {
             "{law}: {}",
             r.termination
         );
-        let after = r.metrics.e_d_norm.after[1].max.unwrap();
+        let after = r.metrics.e_d_norm.after(1.0).unwrap().max.unwrap();
         assert!(after < 1e-3, "{law}: max ‖e_d‖ after 1 s = {after:e}");
         // No band is claimed by these laws, and K is not among their signals.
         assert!(r.metrics.bands.is_empty(), "{law}");

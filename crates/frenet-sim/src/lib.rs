@@ -1,6 +1,7 @@
 //! Closed-loop simulation of the paper's controller on a robot model: scenario files, the
 //! closed loop as an ODE, stiff-aware integrators, terminations, metrics.
 
+mod checks;
 pub mod closed_loop;
 mod csv_rows;
 pub mod csv_stream;

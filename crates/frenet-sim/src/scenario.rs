@@ -5,6 +5,9 @@ use std::path::{Path as FsPath, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::checks::{
+    Field, MAX_DELAY_PERIODS, every_on_the_grid, non_negative, positive, radau5_tolerances,
+};
 use crate::values::ScalarOrList;
 
 /// The scenario of the paper's case study (`scenarios/paper-helix.toml`), built in so that
@@ -1122,17 +1125,6 @@ pub(crate) fn check_run_size(
     Ok(())
 }
 
-fn positive(field: &str, x: f64) -> Result<f64, (String, String)> {
-    if x.is_finite() && x > 0.0 {
-        Ok(x)
-    } else {
-        Err((
-            field.to_string(),
-            format!("expected a positive finite number, found {x}"),
-        ))
-    }
-}
-
 fn list(
     field: &str,
     v: &ScalarOrList,
@@ -1235,8 +1227,6 @@ fn resolve(
     scenario.warnings = crate::preflight::check(&raw, &scenario, file)?;
     Ok(scenario)
 }
-
-type Field = (String, String);
 
 /// `[controller.constraints]` joint_velocity / joint_velocity_limit, validated.
 fn joint_velocity_limits(
@@ -1768,24 +1758,8 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         }
         (None | Some("semi-implicit"), _) => IntegratorKind::SemiImplicit { step },
         (Some("radau5"), _) => {
-            let rtol = positive("simulation.rtol", sim.rtol.unwrap_or(1e-6))?;
-            let atol = positive("simulation.atol", sim.atol.unwrap_or(1e-8))?;
-            // Below ~1e-13 the error estimate is rounding noise (the step size collapses); at
-            // 0.1 and above it no longer controls anything.
-            if !(1e-13..0.1).contains(&rtol) {
-                return Err(f(
-                    "simulation.rtol",
-                    format!("expected 1e-13 ≤ rtol < 0.1, found {rtol:e}"),
-                ));
-            }
-            if atol >= 1.0 {
-                return Err(f(
-                    "simulation.atol",
-                    format!(
-                        "expected atol < 1 (an absolute error on radians and seconds), found {atol:e}"
-                    ),
-                ));
-            }
+            let (rtol, atol) = (sim.rtol.unwrap_or(1e-6), sim.atol.unwrap_or(1e-8));
+            radau5_tolerances(("simulation.rtol", rtol), ("simulation.atol", atol))?;
             IntegratorKind::Radau5 { rtol, atol }
         }
         (Some(other), _) => {
@@ -2010,17 +1984,7 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
                 "sensor models need `simulation.control = \"sampled\"`".into(),
             ));
         }
-        let nonneg = |field: &str, x: Option<f64>| -> Result<f64, Field> {
-            let x = x.unwrap_or(0.0);
-            if x.is_finite() && x >= 0.0 {
-                Ok(x)
-            } else {
-                Err((
-                    field.to_string(),
-                    format!("expected a non-negative finite number, found {x}"),
-                ))
-            }
-        };
+        let nonneg = |field: &str, x: Option<f64>| non_negative(field, x.unwrap_or(0.0));
         let velocity = match se.velocity.as_deref().unwrap_or("measured") {
             "measured" => {
                 if se.velocity_cutoff_hz.is_some() {
@@ -2067,10 +2031,10 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
             "a command delay needs `simulation.control = \"sampled\"`".into(),
         ));
     }
-    if delay_periods > 1000 {
+    if delay_periods > MAX_DELAY_PERIODS {
         return Err(f(
             "simulation.delay_periods",
-            format!("expected at most 1000 periods, found {delay_periods}"),
+            format!("expected at most {MAX_DELAY_PERIODS} periods, found {delay_periods}"),
         ));
     }
     // Samples fall on steps (or control periods) so that recorded values are computed, not interpolated.
@@ -2081,17 +2045,7 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
         }
         _ => None,
     };
-    if let Some((what, period)) = base {
-        let ratio = every / period;
-        if (ratio - ratio.round()).abs() > 1e-9 * ratio.max(1.0) || ratio.round() < 1.0 {
-            return Err(f(
-                "output.every",
-                format!(
-                    "must be a whole multiple of the period set by {what} ({period} s), found {every} s"
-                ),
-            ));
-        }
-    }
+    every_on_the_grid("output.every", every, base)?;
     let scenario = Scenario {
         name: String::new(),
         description: raw.description.clone().unwrap_or_default(),

@@ -195,6 +195,19 @@ impl SimulationBuilder {
             ));
         }
         let s = self.settings;
+        crate::checks::builder_parts(
+            n,
+            s.duration,
+            s.every,
+            &s.limits,
+            self.control,
+            self.integrator,
+            self.delay_periods,
+            self.friction.as_ref(),
+            self.saturation.as_ref(),
+            self.sensors.as_ref(),
+        )
+        .map_err(|(part, m)| err(&part, m))?;
         crate::scenario::check_run_size(s.duration, self.control, self.integrator, s.every)
             .map_err(|(part, m)| err(&part, m))?;
         let nominal = self.plant.is_none();

@@ -82,7 +82,7 @@ rows = [
     ("FK + tip Jacobian", k["fk_jacobian_ns"], "fk_jacobian_ns", "fk_jacobian_ns"),
     ("RNEA", k["rnea_ns"], "rnea_ns", "rnea_ns"),
     ("CRBA", k["crba_ns"], "crba_ns", "crba_ns"),
-    ("ABA (frenet: the O(n) articulated-body algorithm) / forward dynamics", k["aba_ns"], "aba_ns", "aba_ns"),
+    ("ABA (frenet and Pinocchio: the O(n) articulated-body algorithm; MuJoCo, which has none: mj_forward)", k["aba_ns"], "aba_ns", "aba_ns"),
     ("controller tick", fb["tick"]["median_ns"], "tick_ns", "tick_ns"),
     ("closed-loop step, 1 kHz (semi-implicit / implicitfast)", fb["step"]["median_ns"], "step_ns", "step_ns"),
     ("paper run, 30 s, no output [ms]", fb["run"]["wall_time_s"]["median"] * 1e3, "run_wall_s", "run_wall_s"),

@@ -32,7 +32,7 @@ pub enum Command {
     Run(cmd::run::RunArgs),
     /// Time the controller tick, the closed-loop step and whole runs on this machine.
     Bench(cmd::bench::BenchArgs),
-    /// Compare two runs, or a run and a recorded robot log, as the paper's figures do.
+    /// Compare runs and recorded robot logs (two or more), as the paper's figures do.
     Compare(cmd::compare::CompareArgs),
     /// Run a sweep plan: many runs over scenario fields, one results table (docs/sweep.md).
     Sweep(cmd::sweep::SweepArgs),

@@ -171,7 +171,15 @@ pub fn plain_serde_message(message: &str) -> String {
         out.push_str(rest);
         m = out;
     }
-    m
+    // `expected struct SimulationSection`: a Rust type name, where the file needs a table.
+    while let Some(i) = m.find("expected struct ") {
+        let name_start = i + "expected struct ".len();
+        let name_len = m[name_start..]
+            .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .unwrap_or(m.len() - name_start);
+        m.replace_range(i..name_start + name_len, "expected a table");
+    }
+    m.replace("expected a sequence", "expected a list")
 }
 
 #[cfg(test)]
@@ -188,6 +196,14 @@ mod tests {
             "invalid value: integer `-1`, expected a whole number from 0 to 4294967295"
         );
         assert_eq!(p("expected u3200 things"), "expected u3200 things");
+        assert_eq!(
+            p("invalid type: integer `3`, expected struct SimulationSection"),
+            "invalid type: integer `3`, expected a table"
+        );
+        assert_eq!(
+            p("invalid type: string \"a\", expected a sequence"),
+            "invalid type: string \"a\", expected a list"
+        );
         assert_eq!(
             p("unknown field `x`, expected one of `a`, `b`"),
             "unknown field `x`, expected one of `a`, `b`"

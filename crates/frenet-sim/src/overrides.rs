@@ -79,10 +79,9 @@ impl Override {
                 toml::Value::Table(t) => t,
                 other => {
                     return Err(format!(
-                        "{}: is a {}, not a table, so '{}' cannot be set in it",
+                        "'{}' is a {}, not a table, so nothing can be set in it",
                         self.keys[..=i].join("."),
                         other.type_str(),
-                        self.field()
                     ));
                 }
             };
@@ -156,6 +155,6 @@ mod tests {
             .unwrap()
             .apply(&mut doc)
             .unwrap_err();
-        assert!(e.contains("name: is a string"), "{e}");
+        assert!(e.contains("'name' is a string, not a table"), "{e}");
     }
 }

@@ -20,6 +20,12 @@ const TAIL: [&str; 7] = ["p_x", "p_y", "p_z", "r_x", "r_y", "r_z", "sigma_min"];
 /// The orientation columns after u_applied (axis_angle only with an axis goal).
 const ORIENTATION: [&str; 4] = ["orient_drift", "e_o1", "e_o2", "e_o3"];
 
+/// The index of the first signal column in [`columns`] for an n-joint arm (after t … e_d_norm,
+/// q and q̇).
+pub fn signals_start(n: usize) -> usize {
+    HEAD.len() + 2 * n
+}
+
 /// Column names for an n-joint arm whose controller has `signals` (and `axis` an axis goal).
 pub fn columns(n: usize, signals: &[Signal], axis: bool) -> Vec<String> {
     let mut c: Vec<String> = HEAD.iter().map(|s| s.to_string()).collect();
@@ -141,6 +147,27 @@ impl Recorder {
         if self.enabled {
             let data = &mut self.data;
             row_into(t, x, cl, |v| data.push(v));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_signals_start_where_columns_puts_them() {
+        let signals = [
+            Signal::new("q_dot_ref", true, "rad/s", ""),
+            Signal::new("K", false, "", ""),
+        ];
+        for n in [1, 3, 7] {
+            let names = columns(n, &signals, false);
+            let k = signals_start(n);
+            assert_eq!(names[k - 1], format!("q_dot{n}"));
+            assert_eq!(names[k], "q_dot_ref1");
+            assert_eq!(names[k + n], "K");
+            assert_eq!(names[k + n + 1], "u1");
         }
     }
 }

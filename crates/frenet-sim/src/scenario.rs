@@ -760,7 +760,11 @@ impl Scenario {
         };
         let raw: ScenarioFile =
             serde_path_to_error::deserialize(toml::Value::Table(doc)).map_err(|e| {
-                let field = e.path().to_string();
+                // serde_path_to_error names the document itself ".".
+                let field = match e.path().to_string() {
+                    root if root == "." => "(top level)".to_string(),
+                    path => path,
+                };
                 let message = frenet_path::error::plain_serde_message(e.into_inner().message());
                 err(&field, blame(&field, message))
             })?;
@@ -1727,14 +1731,17 @@ fn resolve_inner(raw: &ScenarioFile, base_dir: Option<&FsPath>) -> Result<Scenar
             return Err(f(
                 "simulation.step",
                 "not used with `control = \"sampled\"`: the plant step is 1 / (control_rate · \
-                 substeps)"
+                 substeps); remove it (with --set, replace the whole table: --set \
+                 'simulation={ control = \"sampled\", duration = 30.0 }')"
                     .into(),
             ));
         }
         if sim.integrator.as_deref() == Some("radau5") {
             return Err(f(
                 "simulation.step",
-                "not used with `integrator = \"radau5\"`, which chooses its steps from rtol and atol"
+                "not used with `integrator = \"radau5\"`, which chooses its steps from rtol and \
+                 atol; remove it (with --set, replace the whole table: --set \
+                 'simulation={ integrator = \"radau5\", duration = 30.0 }')"
                     .into(),
             ));
         }

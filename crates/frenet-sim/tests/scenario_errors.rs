@@ -486,3 +486,37 @@ fn guard_limits_are_validated_by_name() {
     assert_eq!((g.stale_periods, g.torque_stop), (Some(7), Some(true)));
     assert_eq!(with_guards(&[]).unwrap().guards(), &Default::default());
 }
+
+#[test]
+fn structural_errors_speak_of_tables_and_the_top_level() {
+    let empty = Scenario::from_toml("", "empty.toml", "empty", None).unwrap_err();
+    assert_eq!(
+        empty.to_string(),
+        "empty.toml: (top level): missing field `robot`"
+    );
+    let o = frenet_sim::Override::parse("simulation=3").unwrap();
+    let e = Scenario::paper_with(&[o]).unwrap_err().to_string();
+    assert_names(
+        &e,
+        &[
+            "simulation: ",
+            "expected a table",
+            "(set by --set simulation=3)",
+        ],
+    );
+    assert!(!e.contains("struct"), "{e}");
+    // A key inside a number: named once, with what it is.
+    let o = frenet_sim::Override::parse("controller.dynamic.k_p.x=3").unwrap();
+    let e = Scenario::paper_with(&[o]).unwrap_err().to_string();
+    assert_names(
+        &e,
+        &["controller.dynamic.k_p.x: 'controller.dynamic.k_p' is a float, not a table"],
+    );
+    // The paper case's explicit step, when switching to sampled control: how to switch.
+    let o = frenet_sim::Override::parse("simulation.control=sampled").unwrap();
+    let e = Scenario::paper_with(&[o]).unwrap_err().to_string();
+    assert_names(
+        &e,
+        &["simulation.step: not used", "replace the whole table"],
+    );
+}

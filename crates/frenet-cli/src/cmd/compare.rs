@@ -240,7 +240,7 @@ pub fn recompute_log(
     // What a log cannot give: the law's integrated states (e_q, K, ‖E‖ of λ-tracking), the
     // applied torque; u comes from the log when it has it.
     let mut drop: Vec<bool> = vec![false; names.len()];
-    let mut k = 7 + 2 * n;
+    let mut k = frenet_sim::recorder::signals_start(n);
     for sig in &signals {
         for _ in 0..sig.width(n) {
             drop[k] = sig.stateful;

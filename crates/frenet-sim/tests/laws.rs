@@ -1,5 +1,6 @@
 //! The rival laws against properties and closed forms: computed torque makes the joint error
-//! obey ë + K_d ė + K_p e = 0, PD + gravity regulates a set point to zero static error, the
+//! obey ë + K_d ė + K_p e = 0, PD + gravity regulates a set point to zero static error, PID's
+//! integral finds the gravity load of a plant heavier than the model (at rest), the
 //! analytic q̈_ref is the time derivative of q̇_ref, and every law steps without allocating.
 
 use frenet_sim::{RunResult, Scenario, TerminationKind, simulate};
@@ -223,6 +224,68 @@ fn pd_gravity_regulates_a_set_point_to_zero_static_error() {
     assert!(e[0] > 1e-4, "it starts off the set point: {}", e[0]);
     assert!(e[last] < 1e-7, "static error {:e} m", e[last]);
     assert!(q_dot1[last].abs() < 1e-6, "still moving: {}", q_dot1[last]);
+}
+
+#[test]
+fn pid_finds_the_gravity_load_of_a_heavier_plant_in_its_integral() {
+    // The stopping path of the PD + gravity test, on a plant 30 % heavier than the model (PID
+    // uses no model): at rest the task error vanishes, e_q → 0, and the integral term alone holds
+    // the plant's gravity load, −K_i ∫e_q dt = g_plant(q*).
+    let k_i = 50.0;
+    let law = format!("type = \"pid\"\nk_p = 100.0\nk_i = {k_i:?}\nk_d = 20.0");
+    let s = with_law(
+        "paper-helix.toml",
+        &law,
+        &[
+            (
+                "type = \"helix\"\na = 0.5\nb = 0.05",
+                "type = \"formula\"\nx = \"0.5 * cos(t)\"\ny = \"0.5 * sin(t)\"\nz = \"0.05 * t\"\nt0 = 0.0\nt1 = 1.0",
+            ),
+            (
+                "type = \"constant\"\ns_dot = 0.25",
+                "type = \"stop-at-end\"\ns_dot = 0.25\nt_ramp = 0.5",
+            ),
+            ("[robot]", "[plant]\nmass_scale = 1.3\n\n[robot]"),
+            ("duration = 30.0", "duration = 40.0"),
+        ],
+    );
+    let r = simulate(&s, true, &mut |_| {});
+    assert!(r.termination.is_completed(), "{}", r.termination);
+    let last = column(&r, "t").len() - 1;
+    let at_end = |name: &str| column(&r, name)[last];
+    let n = 7;
+    let q: Vec<f64> = (1..=n).map(|i| at_end(&format!("q{i}"))).collect();
+    let mut data = s.plant_model().new_data();
+    let g = frenet_robot::gravity(s.plant_model(), &mut data, &q).clone();
+    let g_norm = g.norm();
+    assert!(g_norm > 1.0, "a gravity load to hold: ‖g‖ = {g_norm}");
+    assert!(
+        at_end("e_d_norm") < 1e-7,
+        "static task error {:e} m",
+        at_end("e_d_norm")
+    );
+    for i in 1..=n {
+        let (e_q, e_int, u) = (
+            at_end(&format!("e_q{i}")),
+            at_end(&format!("e_q_int{i}")),
+            at_end(&format!("u{i}")),
+        );
+        let g_i = g[i - 1];
+        assert!(e_q.abs() < 1e-5, "joint {i}: e_q = {e_q:e} rad");
+        assert!(
+            (-k_i * e_int - g_i).abs() < 1e-3 * g_norm,
+            "joint {i}: −K_i ∫e_q = {} against g = {g_i}",
+            -k_i * e_int
+        );
+        assert!(
+            (u - g_i).abs() < 1e-3 * g_norm,
+            "joint {i}: u = {u} against g = {g_i}"
+        );
+    }
+    // The model is not what the integral found: the nominal load differs by the 30 %.
+    let mut nominal = s.model().new_data();
+    let g_nominal = frenet_robot::gravity(s.model(), &mut nominal, &q).clone();
+    assert!((g_nominal * 1.3 - &g).norm() < 1e-9 * g_norm);
 }
 
 #[test]

@@ -6,6 +6,7 @@ pub mod closed_loop;
 mod csv_rows;
 pub mod csv_stream;
 pub mod driven;
+pub mod dynamic_law;
 pub mod effects;
 pub mod integrators;
 pub mod metrics;

@@ -50,7 +50,7 @@ fn joint_panels(
     prefix: &str,
     unit: &dyn Fn(usize) -> String,
     joints: std::ops::Range<usize>,
-    band: Option<&dyn Fn(usize) -> f64>,
+    band: Option<(&str, &dyn Fn(usize) -> f64)>,
 ) -> Vec<Panel> {
     joints
         .map(|i| Panel {
@@ -76,8 +76,8 @@ fn joint_panels(
                     color: r.color,
                 })
                 .collect(),
-            band: band.map(|b| Band {
-                label: format!("±2λ/K_d = ±{:.3}", b(i)),
+            band: band.map(|(name, b)| Band {
+                label: format!("{name} = ±{:.3}", b(i)),
                 lower: -b(i),
                 upper: b(i),
             }),
@@ -86,16 +86,25 @@ fn joint_panels(
         .collect()
 }
 
+/// The signals the fixed figures cover: ė_q (figs. 8–9), K and ‖E‖ (`gain`); q̇_ref and e_q, the
+/// kinematic stage's, are in the time series. Every other signal of a law gets a figure of its
+/// own.
+const COVERED_SIGNALS: [&str; 5] = ["e_q_dot", "K", "E_norm", "q_dot_ref", "e_q"];
+
 /// Writes every figure of a run (or of overlaid runs) into `dir`. `bound(i)` is 2λ/K_d,i;
 /// `zoom_from` [s] starts the zoomed e_d figure; the ė_q, q and u figures are drawn per joint
 /// group of `joints` ([`crate::joint_groups`]), q against its limits, each panel in its
-/// joint's units. Returns the stems written.
+/// joint's units. `law_signals` are the controller's named signals: each one that the fixed
+/// figures do not cover ([`COVERED_SIGNALS`]) is drawn in a figure of its own, titled from its
+/// description, in its unit and with its claimed bound. Returns the stems written.
+#[allow(clippy::too_many_arguments)]
 pub fn write_all(
     dir: &Path,
     runs: &[RunSeries<'_>],
     joints: &JointAxes,
     bound: &dyn Fn(usize) -> f64,
     lambda: f64,
+    law_signals: &[frenet_control::Signal],
     zoom_from: f64,
     formats: FigureFormats,
 ) -> Result<Vec<String>, PlotError> {
@@ -241,7 +250,7 @@ pub fn write_all(
                 "e_q_dot",
                 &|i| axes.unit(i, "rad/s", "m/s"),
                 joints.clone(),
-                bound(0).is_finite().then_some(bound),
+                bound(0).is_finite().then_some(("±2λ/K_d", bound)),
             ),
             x_range,
             markers: markers.clone(),
@@ -411,6 +420,69 @@ pub fn write_all(
                 markers: markers.clone(),
             }),
         ));
+    }
+    // Each law's own signals (PID's ∫e_q, computed torque's q̈_ref, a user law's): per-joint
+    // ones per joint group, like ė_q.
+    for sig in law_signals
+        .iter()
+        .filter(|s| !COVERED_SIGNALS.contains(&s.name.as_str()))
+    {
+        let unit = format!("[{}]", sig.unit);
+        let about = if sig.about.is_empty() {
+            sig.name.clone()
+        } else {
+            format!("{} ({})", sig.about, sig.name)
+        };
+        let bound_of = |i: usize| sig.bound.as_ref().and_then(|b| b.get(i).copied());
+        if sig.per_joint {
+            let b = |i: usize| bound_of(i).unwrap_or(f64::NAN);
+            for g in joints.groups.iter().filter(|g| !g.range.is_empty()) {
+                let panels = joint_panels(
+                    runs,
+                    &sig.name,
+                    &|_| unit.clone(),
+                    g.range.clone(),
+                    sig.bound
+                        .is_some()
+                        .then_some(("bound", &b as &dyn Fn(usize) -> f64)),
+                );
+                if panels.iter().all(|p| p.series.is_empty()) {
+                    continue;
+                }
+                jobs.push((
+                    format!("{}_{}", sig.name, g.name),
+                    Job::Figure(Figure {
+                        title: format!("{about}, {} joints", g.name),
+                        x_label: "t [s]".into(),
+                        panels,
+                        x_range: None,
+                        markers: markers.clone(),
+                    }),
+                ));
+            }
+        } else {
+            let mut panel = one(&sig.name, &about, &unit);
+            if panel.series.is_empty() {
+                continue;
+            }
+            if let Some(b) = bound_of(0) {
+                panel.band = Some(Band {
+                    label: format!("bound = {b}"),
+                    lower: -b,
+                    upper: b,
+                });
+            }
+            jobs.push((
+                sig.name.clone(),
+                Job::Figure(Figure {
+                    title: about,
+                    x_label: "t [s]".into(),
+                    panels: vec![panel],
+                    x_range: None,
+                    markers: markers.clone(),
+                }),
+            ));
+        }
     }
     // Progress along the path and the distance from singularity.
     let panels: Vec<Panel> = [

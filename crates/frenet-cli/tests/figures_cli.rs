@@ -113,3 +113,49 @@ fn an_early_termination_is_marked_on_every_time_axis_and_only_then() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A law's own signals get figures of their own (PID's ∫e_q, computed torque's q̈_ref), per
+/// joint group, titled from the signal's description; the paper's law keeps the paper's set.
+#[test]
+fn each_law_s_own_signals_are_drawn_and_no_others() {
+    let dir = std::env::temp_dir().join(format!("frenet-signal-figures-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let stems = |run: &str| -> Vec<String> {
+        let mut v: Vec<String> = std::fs::read_dir(dir.join(run))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .filter_map(|f| f.strip_suffix(".svg").map(str::to_string))
+            .collect();
+        v.sort();
+        v
+    };
+    for law in ["pid", "computed-torque", "lambda-tracking"] {
+        let scenario = format!("shootout/{law}.toml");
+        assert_eq!(frenet_run(&scenario, &dir.join(law), &[]), 0, "{law}");
+    }
+    let (pid, ct, paper) = (
+        stems("pid"),
+        stems("computed-torque"),
+        stems("lambda-tracking"),
+    );
+    let own = |v: &[String], name: &str| v.iter().filter(|s| s.starts_with(name)).count();
+    assert_eq!(own(&pid, "e_q_int_"), 2, "{pid:?}");
+    assert_eq!(own(&ct, "q_ddot_ref_"), 2, "{ct:?}");
+    // The stage's q̇_ref and e_q are in the CSV only; K and ‖E‖ only for λ-tracking (gain).
+    for v in [&pid, &ct, &paper] {
+        assert_eq!(own(v, "q_dot_ref"), 0, "{v:?}");
+        assert_eq!(own(v, "e_q_large") + own(v, "e_q_small"), 0, "{v:?}");
+    }
+    assert!(paper.contains(&"gain".to_string()) && !pid.contains(&"gain".to_string()));
+    let mut expected_paper = pid.clone();
+    expected_paper.retain(|s| !s.starts_with("e_q_int_"));
+    expected_paper.push("gain".into());
+    expected_paper.sort();
+    assert_eq!(paper, expected_paper, "λ-tracking: the fixed set plus gain");
+    let svg = std::fs::read_to_string(dir.join("pid/e_q_int_large.svg")).unwrap();
+    assert!(svg.contains("∫e_q dt (e_q_int), large joints"), "the title");
+    assert!(svg.contains("[rad·s]"), "the unit");
+    let panels = svg.lines().filter(|l| l.trim_start().starts_with("joint ")).count();
+    assert_eq!(panels, 4, "joints 1–4");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

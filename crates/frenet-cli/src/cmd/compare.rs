@@ -894,7 +894,22 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
             }
             _ => crate::joint_groups::JointAxes::unrated(n),
         };
-        figures::write_all(staged.path(), &runs, &joints, &bound, lambda, 1.0, formats)?;
+        // A law's own signals only with --scenario (whose law replays the logs); runs of
+        // different laws share only the fixed figures.
+        let law_signals = scenario
+            .as_ref()
+            .map(|s| s.controller().signals())
+            .unwrap_or_default();
+        figures::write_all(
+            staged.path(),
+            &runs,
+            &joints,
+            &bound,
+            lambda,
+            &law_signals,
+            1.0,
+            formats,
+        )?;
     }
     let final_dir = staged.commit()?;
 

@@ -221,7 +221,17 @@ fn write_summary_and_figures(
         let joints = crate::joint_groups::JointAxes::of_model(scenario.model().joints());
         let formats = FigureFormats::from_names(scenario.figures().iter().map(String::as_str))
             .context("[output] figures: validated by the scenario")?;
-        figures::write_all(dir, &runs, &joints, &bound, lambda, 1.0, formats)?;
+        let law_signals = scenario.controller().signals();
+        figures::write_all(
+            dir,
+            &runs,
+            &joints,
+            &bound,
+            lambda,
+            &law_signals,
+            1.0,
+            formats,
+        )?;
     }
     Ok(())
 }

@@ -155,7 +155,10 @@ fn each_law_s_own_signals_are_drawn_and_no_others() {
     let svg = std::fs::read_to_string(dir.join("pid/e_q_int_large.svg")).unwrap();
     assert!(svg.contains("∫e_q dt (e_q_int), large joints"), "the title");
     assert!(svg.contains("[rad·s]"), "the unit");
-    let panels = svg.lines().filter(|l| l.trim_start().starts_with("joint ")).count();
+    let panels = svg
+        .lines()
+        .filter(|l| l.trim_start().starts_with("joint "))
+        .count();
     assert_eq!(panels, 4, "joints 1–4");
     std::fs::remove_dir_all(&dir).unwrap();
 }

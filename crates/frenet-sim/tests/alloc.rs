@@ -93,9 +93,35 @@ fn every_law_steps_without_allocating() {
         "type = \"pd-gravity\"\nk_p = 100.0\nk_d = 20.0",
         "type = \"pid\"\nk_p = 100.0\nk_i = 50.0\nk_d = 20.0",
         "type = \"computed-torque\"\nk_p = 100.0\nk_d = 20.0",
+        "type = \"computed-torque\"\nk_p = 100.0\nk_d = 20.0\nfriction_viscous = 0.1\nfriction_coulomb = 0.3",
     ] {
         let text = PAPER_HELIX_TOML.replace(lambda, law);
         assert!(text.contains(law));
+        for sim in ["", "integrator = \"radau5\""] {
+            let text = if sim.is_empty() {
+                text.clone()
+            } else {
+                text.replace("integrator = \"semi-implicit\"\nstep = 0.001", sim)
+            };
+            let n = step_allocations(&text);
+            assert_eq!(n, 0, "{law} {sim}: {n} allocations in 50 steps");
+        }
+    }
+}
+
+#[test]
+fn the_error_slowdown_of_the_path_speed_steps_without_allocating() {
+    let lambda = "type = \"lambda-tracking\"\nk_p = 5.0\nk_d = 5.0\nlambda = 0.1\nk0 = 1.0";
+    for law in [
+        lambda,
+        "type = \"pd-gravity\"\nk_p = 100.0\nk_d = 20.0",
+        "type = \"pid\"\nk_p = 100.0\nk_i = 50.0\nk_d = 20.0",
+    ] {
+        let text = PAPER_HELIX_TOML.replace(lambda, law).replace(
+            "[controller.kinematic]",
+            "[controller.kinematic]\npath_speed = { type = \"error-slowdown\", e_ref = 0.005 }",
+        );
+        assert!(text.contains("error-slowdown") && text.contains(law));
         for sim in ["", "integrator = \"radau5\""] {
             let text = if sim.is_empty() {
                 text.clone()

@@ -589,7 +589,12 @@ impl Envelopes {
     }
 }
 
-/// A non-empty finite range.
+/// Below this magnitude (in SI units) every value of a panel is taken as rounding noise around
+/// zero (1e-17 rad/s² of an identically zero q̈_ref): the axis spans ±ZERO_NOISE, on which the
+/// noise stays visible. plotters finds one tick on a span of 4e-17, and misplaces them near 1e-15.
+const ZERO_NOISE: f64 = 1e-12;
+
+/// A non-empty finite range that plotters can put ticks on.
 pub(crate) fn finite_range(lo: f64, hi: f64) -> (f64, f64) {
     if !lo.is_finite() || !hi.is_finite() {
         return (0.0, 1.0);
@@ -598,12 +603,28 @@ pub(crate) fn finite_range(lo: f64, hi: f64) -> (f64, f64) {
         let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
         return (lo - d, hi + d);
     }
+    if lo.abs().max(hi.abs()) < ZERO_NOISE {
+        return (-ZERO_NOISE, ZERO_NOISE);
+    }
     (lo, hi)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_panel_of_rounding_noise_gets_an_axis_with_ticks() {
+        // plotters puts one tick on a span of 4e-17 (the noise of an identically zero signal).
+        assert_eq!(crate::ticks::ticks(-2.3e-17, 2.1e-17, 10).len(), 1);
+        let (lo, hi) = finite_range(-2.3e-17, 2.1e-17);
+        assert_eq!((lo, hi), (-ZERO_NOISE, ZERO_NOISE));
+        assert!(crate::ticks::ticks(lo, hi, 10).len() >= 3);
+        // Ordinary ranges, and tiny ones away from zero, are left alone.
+        assert_eq!(finite_range(1e-10, 3e-10), (1e-10, 3e-10));
+        assert_eq!(finite_range(-0.004, 0.001), (-0.004, 0.001));
+        assert_eq!(finite_range(0.0, 0.0), (-1.0, 1.0));
+    }
 
     #[test]
     fn overlay_styles_start_with_the_papers_pair_and_stay_distinct() {

@@ -35,6 +35,23 @@ fn step_allocations(text: &str) -> u64 {
     })
 }
 
+/// [`step_allocations`] is 0 for the paper scenario `text` as it is (semi-implicit) and with
+/// radau5 in its place; `what` names the case in the message.
+fn assert_steps_allocate_nothing_under_both_integrators(text: &str, what: &str) {
+    let semi_implicit = "integrator = \"semi-implicit\"\nstep = 0.001";
+    assert!(text.contains(semi_implicit), "{what}");
+    for (sim, text) in [
+        ("semi-implicit", text.to_string()),
+        (
+            "radau5",
+            text.replace(semi_implicit, "integrator = \"radau5\""),
+        ),
+    ] {
+        let n = step_allocations(&text);
+        assert_eq!(n, 0, "{what} {sim}: {n} allocations in 50 steps");
+    }
+}
+
 #[test]
 fn one_step_of_every_integrator_allocates_nothing() {
     // Friction and saturation on, so their branches run too.
@@ -97,15 +114,7 @@ fn every_law_steps_without_allocating() {
     ] {
         let text = PAPER_HELIX_TOML.replace(lambda, law);
         assert!(text.contains(law));
-        for sim in ["", "integrator = \"radau5\""] {
-            let text = if sim.is_empty() {
-                text.clone()
-            } else {
-                text.replace("integrator = \"semi-implicit\"\nstep = 0.001", sim)
-            };
-            let n = step_allocations(&text);
-            assert_eq!(n, 0, "{law} {sim}: {n} allocations in 50 steps");
-        }
+        assert_steps_allocate_nothing_under_both_integrators(&text, law);
     }
 }
 
@@ -122,15 +131,7 @@ fn the_error_slowdown_of_the_path_speed_steps_without_allocating() {
             "[controller.kinematic]\npath_speed = { type = \"error-slowdown\", e_ref = 0.005 }",
         );
         assert!(text.contains("error-slowdown") && text.contains(law));
-        for sim in ["", "integrator = \"radau5\""] {
-            let text = if sim.is_empty() {
-                text.clone()
-            } else {
-                text.replace("integrator = \"semi-implicit\"\nstep = 0.001", sim)
-            };
-            let n = step_allocations(&text);
-            assert_eq!(n, 0, "{law} {sim}: {n} allocations in 50 steps");
-        }
+        assert_steps_allocate_nothing_under_both_integrators(&text, law);
     }
 }
 
@@ -206,15 +207,7 @@ fn the_orientation_task_steps_without_allocating_for_every_law_that_takes_it() {
                 .replace(lambda, law)
                 .replace("k_k = 50.0", &format!("k_k = 50.0\n{task}"));
             assert!(text.contains(task));
-            for sim in ["", "integrator = \"radau5\""] {
-                let text = if sim.is_empty() {
-                    text.clone()
-                } else {
-                    text.replace("integrator = \"semi-implicit\"\nstep = 0.001", sim)
-                };
-                let n = step_allocations(&text);
-                assert_eq!(n, 0, "{law} {task} {sim}: {n} allocations in 50 steps");
-            }
+            assert_steps_allocate_nothing_under_both_integrators(&text, &format!("{law} {task}"));
         }
     }
 }

@@ -91,23 +91,31 @@ fn joint_panels(
 /// own.
 const COVERED_SIGNALS: [&str; 5] = ["e_q_dot", "K", "E_norm", "q_dot_ref", "e_q"];
 
-/// Writes every figure of a run (or of overlaid runs) into `dir`. `bound(i)` is 2λ/K_d,i;
-/// `zoom_from` [s] starts the zoomed e_d figure; the ė_q, q and u figures are drawn per joint
-/// group of `joints` ([`crate::joint_groups`]), q against its limits, each panel in its
-/// joint's units. `law_signals` are the controller's named signals: each one that the fixed
-/// figures do not cover ([`COVERED_SIGNALS`]) is drawn in a figure of its own, titled from its
-/// description, in its unit and with its claimed bound. Returns the stems written.
-#[allow(clippy::too_many_arguments)]
+/// What the law contributes to the figures: the bands it claims and its named signals.
+pub struct LawFigures<'a> {
+    /// 2λ/K_d,i, the half-width of the ė_q band of joint i (NaN: the law claims none).
+    pub bound: &'a dyn Fn(usize) -> f64,
+    /// The dead zone λ drawn on ‖E‖ (NaN: none).
+    pub lambda: f64,
+    /// The controller's named signals: each one that the fixed figures do not cover
+    /// ([`COVERED_SIGNALS`]) is drawn in a figure of its own, titled from its description, in its
+    /// unit and with its claimed bound.
+    pub signals: &'a [frenet_control::Signal],
+}
+
+/// Writes every figure of a run (or of overlaid runs) into `dir`, with the bands and signals of
+/// `law`. `zoom_from` [s] starts the zoomed e_d figure; the ė_q, q and u figures are drawn per
+/// joint group of `joints` ([`crate::joint_groups`]), q against its limits, each panel in its
+/// joint's units. Returns the stems written.
 pub fn write_all(
     dir: &Path,
     runs: &[RunSeries<'_>],
     joints: &JointAxes,
-    bound: &dyn Fn(usize) -> f64,
-    lambda: f64,
-    law_signals: &[frenet_control::Signal],
+    law: &LawFigures<'_>,
     zoom_from: f64,
     formats: FigureFormats,
 ) -> Result<Vec<String>, PlotError> {
+    let (bound, lambda, law_signals) = (law.bound, law.lambda, law.signals);
     // Every figure is built first, then all are drawn in parallel (rayon).
     let mut jobs: Vec<(String, Job)> = Vec::new();
     let first = runs[0].rec;

@@ -896,20 +896,16 @@ pub fn run(args: CompareArgs, out: &mut dyn Write) -> anyhow::Result<u8> {
         };
         // A law's own signals only with --scenario (whose law replays the logs); runs of
         // different laws share only the fixed figures.
-        let law_signals = scenario
+        let signals = scenario
             .as_ref()
             .map(|s| s.controller().signals())
             .unwrap_or_default();
-        figures::write_all(
-            staged.path(),
-            &runs,
-            &joints,
-            &bound,
+        let law = figures::LawFigures {
+            bound: &bound,
             lambda,
-            &law_signals,
-            1.0,
-            formats,
-        )?;
+            signals: &signals,
+        };
+        figures::write_all(staged.path(), &runs, &joints, &law, 1.0, formats)?;
     }
     let final_dir = staged.commit()?;
 

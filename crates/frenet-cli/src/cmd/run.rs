@@ -221,17 +221,13 @@ fn write_summary_and_figures(
         let joints = crate::joint_groups::JointAxes::of_model(scenario.model().joints());
         let formats = FigureFormats::from_names(scenario.figures().iter().map(String::as_str))
             .context("[output] figures: validated by the scenario")?;
-        let law_signals = scenario.controller().signals();
-        figures::write_all(
-            dir,
-            &runs,
-            &joints,
-            &bound,
+        let signals = scenario.controller().signals();
+        let law = figures::LawFigures {
+            bound: &bound,
             lambda,
-            &law_signals,
-            1.0,
-            formats,
-        )?;
+            signals: &signals,
+        };
+        figures::write_all(dir, &runs, &joints, &law, 1.0, formats)?;
     }
     Ok(())
 }

@@ -77,6 +77,57 @@ pub(crate) fn every_on_the_grid(
     Ok(())
 }
 
+/// The most fixed steps (or plant substeps) a scenario may ask for: at ≈ 1 µs a step, about
+/// a quarter of an hour of computing.
+pub const MAX_STEPS: f64 = 1e9;
+/// The most recorded samples a scenario may ask for: each holds ≈ 65 numbers in memory until
+/// the run ends (≈ 2.6 GB at this bound).
+pub const MAX_SAMPLES: f64 = 5e6;
+
+/// Refuses a duration, step, control rate or output period that asks for more than
+/// [`MAX_STEPS`] steps or [`MAX_SAMPLES`] samples (a typo such as `duration = 1e30` would
+/// otherwise run for ever or fill the memory).
+pub(crate) fn check_run_size(
+    duration: f64,
+    control: ControlMode,
+    integrator: IntegratorKind,
+    every: f64,
+) -> Result<(), Field> {
+    let steps = match (control, integrator) {
+        (ControlMode::Sampled { rate, substeps }, _) => Some((
+            "simulation.control_rate and simulation.substeps",
+            duration * rate * f64::from(substeps),
+        )),
+        (_, IntegratorKind::SemiImplicit { step } | IntegratorKind::Rk4 { step }) => {
+            Some(("simulation.step", duration / step))
+        }
+        _ => None,
+    };
+    if let Some((step_fields, n)) = steps
+        && n > MAX_STEPS
+    {
+        // The duration is what a user most often sets too large (a typo, an override).
+        return Err((
+            "simulation.duration".to_string(),
+            format!(
+                "{duration} s would take {n:.3e} integration steps, expected at most {MAX_STEPS:.0e} \
+                 (a shorter simulation.duration, or a coarser {step_fields})"
+            ),
+        ));
+    }
+    let samples = duration / every;
+    if samples > MAX_SAMPLES {
+        return Err((
+            "output.every".to_string(),
+            format!(
+                "{duration} s every {every} s would record {samples:.3e} samples, expected at most \
+                 {MAX_SAMPLES:.0e} (a longer output.every or a shorter simulation.duration)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// The most periods a command delay may hold.
 pub(crate) const MAX_DELAY_PERIODS: usize = 1000;
 
@@ -151,6 +202,7 @@ pub(crate) fn builder_parts(
         }
     };
     every_on_the_grid("settings.every", every, period)?;
+    check_run_size(duration, control, integrator, every)?;
     if delay_periods > MAX_DELAY_PERIODS {
         return Err((
             "delay_periods".into(),

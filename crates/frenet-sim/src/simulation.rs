@@ -208,8 +208,6 @@ impl SimulationBuilder {
             self.sensors.as_ref(),
         )
         .map_err(|(part, m)| err(&part, m))?;
-        crate::scenario::check_run_size(s.duration, self.control, self.integrator, s.every)
-            .map_err(|(part, m)| err(&part, m))?;
         let nominal = self.plant.is_none();
         let plant_model = match self.plant {
             Some(p) if p.nq() != n => {
